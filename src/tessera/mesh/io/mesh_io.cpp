@@ -1,0 +1,1 @@
+#include "tessera/mesh/io/mesh_io.h"
