@@ -41,8 +41,10 @@ Expected<PolygonMesh> generate(const GenerateOptions& o) {
   if (o.kind == "cylinder") return poly(cylinder(o.radius, 0, o.height, n, 1, true));
   if (o.kind == "cone") return poly(coneWithRadius(o.radius, o.height, n, 1, true));
   if (o.kind == "torus") return poly(torus(o.radius, o.minor_radius, n, std::max(3, n / 2)));
-  if (o.kind == "box") return box({-o.radius, -o.radius, -o.radius}, {o.radius, o.radius, o.radius});
-  if (o.kind == "moebius") return poly(moebiusStrip(o.radius, o.minor_radius, n, std::max(1, n / 8)));
+  if (o.kind == "box")
+    return box({-o.radius, -o.radius, -o.radius}, {o.radius, o.radius, o.radius});
+  if (o.kind == "moebius")
+    return poly(moebiusStrip(o.radius, o.minor_radius, n, std::max(1, n / 8)));
   throw UsageError{fmt::format("unknown kind '{}'", o.kind)};
 }
 
@@ -67,7 +69,8 @@ Action addGenerate(CLI::App& app) {
   auto o = std::make_shared<GenerateOptions>();
   CLI::App* sub = app.add_subcommand(
       "generate", "Write a generated mesh: a Platonic solid or a parametric primitive");
-  sub->add_option("kind", o->kind, "platonic, sphere, geodesic, cylinder, cone, torus, box, moebius")
+  sub->add_option("kind", o->kind,
+                  "platonic, sphere, geodesic, cylinder, cone, torus, box, moebius")
       ->required()
       ->check(CLI::IsMember(
           {"platonic", "sphere", "geodesic", "cylinder", "cone", "torus", "box", "moebius"}));

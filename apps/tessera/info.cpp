@@ -20,7 +20,9 @@ struct InfoOptions {
 
 nlohmann::ordered_json toJson(const std::string& file, const io::MeshDocument& doc,
                               const TopologyReport& t, const Aabb& box) {
-  auto vec = [](const Vec3f& v) { return nlohmann::json::array({v.x, v.y, v.z}); };
+  // Shortest decimal that reads back as the same float (0.8506508, not 0.8506507873535156).
+  auto num = [](float f) { return std::stod(fmt::format("{}", f)); };
+  auto vec = [&](const Vec3f& v) { return nlohmann::json::array({num(v.x), num(v.y), num(v.z)}); };
   nlohmann::ordered_json j;
   j["file"] = file;
   j["format"] = io::formatName(doc.format);
@@ -84,7 +86,13 @@ int run(const InfoOptions& o) {
       continue;
     }
     for (const std::string& w : doc->warnings) fmt::print(stderr, "tessera info: warning: {}\n", w);
-    io::MeshDocument flat = io::flattenDocument(*doc);
+    auto flattened = io::flattenDocument(*doc);
+    if (!flattened) {
+      fmt::print(stderr, "tessera info: {}\n", flattened.error());
+      status = kExitBadInput;
+      continue;
+    }
+    const io::MeshDocument& flat = *flattened;
     TopologyReport t = analyzeTopology(flat.mesh);
     Aabb box = referencedBoundingBox(flat.mesh);
     if (o.json)
@@ -101,8 +109,7 @@ int run(const InfoOptions& o) {
 Action addInfo(CLI::App& app) {
   auto o = std::make_shared<InfoOptions>();
   CLI::App* sub = app.add_subcommand("info", "Print topology and counts of mesh files");
-  sub->add_option("files", o->files, "Mesh files (OFF, OBJ, STL, PLY, glTF/GLB, VRML)")
-      ->required();
+  sub->add_option("files", o->files, "Mesh files (OFF, OBJ, STL, PLY, glTF/GLB, VRML)")->required();
   sub->add_flag("--json", o->json, "One JSON object per file, one per line");
   sub->add_flag("--strict", o->strict, "Reject files with NaN/Inf coordinates");
   return [o] { return run(*o); };

@@ -12,7 +12,9 @@
 namespace tessera {
 namespace {
 
-std::mt19937 makeRng() { return std::mt19937(12111); }
+std::mt19937 makeRng() {
+  return std::mt19937(12111);
+}
 
 Vec3d randomVec(std::mt19937& rng, double scale = 1) {
   std::uniform_real_distribution<double> u(-scale, scale);
@@ -181,7 +183,8 @@ TEST(Quat, SquadInterpolatesEndpointsAndIsSmoothAtKeys) {
   Quatd c = squadControl(q, q, q);
   for (double t : {0.1, 0.5, 0.9}) expectSameRotation(squad(q, c, c, q, t), q, 1e-12);
   // Result stays a unit quaternion.
-  for (double t = 0; t <= 1; t += 0.1) EXPECT_NEAR(squad(keys[1], s1, s2, keys[2], t).norm2(), 1, 1e-9);
+  for (double t = 0; t <= 1; t += 0.1)
+    EXPECT_NEAR(squad(keys[1], s1, s2, keys[2], t).norm2(), 1, 1e-9);
   // C¹ at the key: the one-sided derivatives at keys[2] from segment 1→2 and 2→3 agree.
   Quatd s3 = squadControl(keys[2], keys[3], keys[3]);
   double h = 1e-5;

@@ -52,7 +52,8 @@ TEST(ParallelFor, ChunkedReductionIsThreadCountIndependent) {
 TEST(Image, PngRoundTripIsExact) {
   Image img(37, 11, 4);
   for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = uint8_t(i * 31 + 7);
-  auto path = std::filesystem::temp_directory_path() / ("tessera_png_" + std::to_string(getpid()) + ".png");
+  auto path =
+      std::filesystem::temp_directory_path() / ("tessera_png_" + std::to_string(getpid()) + ".png");
   ASSERT_TRUE(writePng(path.string(), img));
   auto back = readImage(path.string());
   std::filesystem::remove(path);

@@ -13,9 +13,9 @@ namespace tessera::detail {
 }  // namespace tessera::detail
 
 #if !defined(NDEBUG) || defined(TESSERA_ENABLE_ASSERTS)
-#define TESSERA_ASSERT(cond, message)                                  \
-  do {                                                                 \
-    if (!(cond)) ::tessera::detail::assertFailed(#cond, (message));    \
+#define TESSERA_ASSERT(cond, message)                               \
+  do {                                                              \
+    if (!(cond)) ::tessera::detail::assertFailed(#cond, (message)); \
   } while (false)
 #else
 #define TESSERA_ASSERT(cond, message) \

@@ -49,7 +49,7 @@ class Status {
 template <typename T>
 class [[nodiscard]] Expected {
  public:
-  Expected(T value) : v_(std::move(value)) {}  // NOLINT: implicit by design
+  Expected(T value) : v_(std::move(value)) {}        // NOLINT: implicit by design
   Expected(Status status) : v_(std::move(status)) {  // NOLINT
     TESSERA_ASSERT(!std::get<Status>(v_).isOk(), "Expected<T> built from an ok Status");
   }
@@ -85,9 +85,9 @@ class [[nodiscard]] Expected {
 };
 
 // Returns early from a function returning Status or Expected<U> when `expr` (a Status) failed.
-#define TESSERA_TRY(expr)                         \
-  do {                                            \
-    ::tessera::Status tessera_try_status_ = (expr); \
+#define TESSERA_TRY(expr)                                 \
+  do {                                                    \
+    ::tessera::Status tessera_try_status_ = (expr);       \
     if (!tessera_try_status_) return tessera_try_status_; \
   } while (false)
 

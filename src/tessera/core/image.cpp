@@ -45,8 +45,8 @@ Status writePng(const std::string& path, const Image& image) {
   return Status::ok();
 }
 
-Expected<Image> decodeImage(const uint8_t* data, size_t size, const std::string& name,
-                            int channels, int64_t max_pixels) {
+Expected<Image> decodeImage(const uint8_t* data, size_t size, const std::string& name, int channels,
+                            int64_t max_pixels) {
   if (size > size_t(INT_MAX)) return Status::errorf("{}: file too large", name);
   int w = 0, h = 0, n = 0;
   if (!stbi_info_from_memory(data, int(size), &w, &h, &n))

@@ -15,8 +15,8 @@ namespace tessera {
 struct Image {
   int width = 0;
   int height = 0;
-  int channels = 4;              // 1 (grey), 2 (grey+alpha), 3 (RGB) or 4 (RGBA)
-  std::vector<uint8_t> pixels;   // row-major, width * height * channels
+  int channels = 4;             // 1 (grey), 2 (grey+alpha), 3 (RGB) or 4 (RGBA)
+  std::vector<uint8_t> pixels;  // row-major, width * height * channels
 
   Image() = default;
   Image(int w, int h, int c = 4) : width(w), height(h), channels(c), pixels(size_t(w) * h * c) {}

@@ -83,9 +83,7 @@ struct Mat4 {
   }
   constexpr Vec4<T>& operator[](int r) { return m[r]; }
   constexpr const Vec4<T>& operator[](int r) const { return m[r]; }
-  constexpr Mat3<T> upper3() const {
-    return Mat3<T>::fromRows(m[0].xyz(), m[1].xyz(), m[2].xyz());
-  }
+  constexpr Mat3<T> upper3() const { return Mat3<T>::fromRows(m[0].xyz(), m[1].xyz(), m[2].xyz()); }
   friend constexpr bool operator==(const Mat4&, const Mat4&) = default;
 };
 

@@ -40,6 +40,8 @@ ThreadLimit::ThreadLimit(int threads) : impl_(std::make_unique<Impl>()) {
 }
 ThreadLimit::~ThreadLimit() = default;
 
-int hardwareThreads() { return tbb::info::default_concurrency(); }
+int hardwareThreads() {
+  return tbb::info::default_concurrency();
+}
 
 }  // namespace tessera

@@ -6,12 +6,16 @@
 
 namespace tessera {
 
-bool Progress::stderrIsTerminal() { return isatty(STDERR_FILENO) == 1; }
+bool Progress::stderrIsTerminal() {
+  return isatty(STDERR_FILENO) == 1;
+}
 
 Progress::Progress(std::string label, uint64_t total, bool enabled)
     : label_(std::move(label)), total_(total), enabled_(enabled) {}
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+  finish();
+}
 
 void Progress::advance(uint64_t n) {
   done_.fetch_add(n, std::memory_order_relaxed);

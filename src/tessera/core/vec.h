@@ -57,20 +57,22 @@ using Vec3i = Vec3<int32_t>;
 
 // Component-wise operators, written once for all three sizes.
 template <typename V>
-concept VecType = requires { V::kSize; };
+concept VecType = requires {
+  V::kSize;
+};
 
-#define TESSERA_VEC_BINOP(op)                                            \
-  template <template <typename> class V, typename T>                     \
-    requires VecType<V<T>>                                               \
-  constexpr V<T> operator op(V<T> a, const V<T>& b) {                    \
-    for (int i = 0; i < V<T>::kSize; ++i) a[i] = a[i] op b[i];           \
-    return a;                                                            \
-  }                                                                      \
-  template <template <typename> class V, typename T>                     \
-    requires VecType<V<T>>                                               \
-  constexpr V<T>& operator op##=(V<T>& a, const V<T>& b) {               \
-    for (int i = 0; i < V<T>::kSize; ++i) a[i] = a[i] op b[i];           \
-    return a;                                                            \
+#define TESSERA_VEC_BINOP(op)                                  \
+  template <template <typename> class V, typename T>           \
+  requires VecType<V<T>>                                       \
+  constexpr V<T> operator op(V<T> a, const V<T>& b) {          \
+    for (int i = 0; i < V<T>::kSize; ++i) a[i] = a[i] op b[i]; \
+    return a;                                                  \
+  }                                                            \
+  template <template <typename> class V, typename T>           \
+  requires VecType<V<T>>                                       \
+  constexpr V<T>& operator op##=(V<T>& a, const V<T>& b) {     \
+    for (int i = 0; i < V<T>::kSize; ++i) a[i] = a[i] op b[i]; \
+    return a;                                                  \
   }
 TESSERA_VEC_BINOP(+)
 TESSERA_VEC_BINOP(-)
@@ -79,41 +81,41 @@ TESSERA_VEC_BINOP(/)
 #undef TESSERA_VEC_BINOP
 
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 constexpr V<T> operator*(V<T> a, T s) {
   for (int i = 0; i < V<T>::kSize; ++i) a[i] *= s;
   return a;
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 constexpr V<T> operator*(T s, V<T> a) {
   return a * s;
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 constexpr V<T> operator/(V<T> a, T s) {
   for (int i = 0; i < V<T>::kSize; ++i) a[i] /= s;
   return a;
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 constexpr V<T>& operator*=(V<T>& a, T s) {
   return a = a * s;
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 constexpr V<T>& operator/=(V<T>& a, T s) {
   return a = a / s;
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 constexpr V<T> operator-(V<T> a) {
   for (int i = 0; i < V<T>::kSize; ++i) a[i] = -a[i];
   return a;
 }
 
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 constexpr T dot(const V<T>& a, const V<T>& b) {
   T s = a[0] * b[0];
   for (int i = 1; i < V<T>::kSize; ++i) s += a[i] * b[i];
@@ -129,53 +131,50 @@ constexpr T cross(const Vec2<T>& a, const Vec2<T>& b) {
   return a.x * b.y - a.y * b.x;
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 constexpr T lengthSquared(const V<T>& a) {
   return dot(a, a);
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
-T length(const V<T>& a) {
+requires VecType<V<T>> T length(const V<T>& a) {
   return std::sqrt(dot(a, a));
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
-T distance(const V<T>& a, const V<T>& b) {
+requires VecType<V<T>> T distance(const V<T>& a, const V<T>& b) {
   return length(a - b);
 }
 // Unit vector along a; the zero vector stays zero (callers that care test the length first).
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
-V<T> normalize(const V<T>& a) {
+requires VecType<V<T>> V<T> normalize(const V<T>& a) {
   T len = length(a);
   return len > T(0) ? a / len : a;
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 constexpr V<T> min(V<T> a, const V<T>& b) {
   for (int i = 0; i < V<T>::kSize; ++i) a[i] = std::min(a[i], b[i]);
   return a;
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 constexpr V<T> max(V<T> a, const V<T>& b) {
   for (int i = 0; i < V<T>::kSize; ++i) a[i] = std::max(a[i], b[i]);
   return a;
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 constexpr V<T> lerp(const V<T>& a, const V<T>& b, T t) {
   return a + (b - a) * t;
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 bool isFinite(const V<T>& a) {
   for (int i = 0; i < V<T>::kSize; ++i)
     if (!std::isfinite(a[i])) return false;
   return true;
 }
 template <template <typename> class V, typename T>
-  requires VecType<V<T>>
+requires VecType<V<T>>
 constexpr T maxComponent(const V<T>& a) {
   T m = a[0];
   for (int i = 1; i < V<T>::kSize; ++i) m = std::max(m, a[i]);
@@ -183,7 +182,7 @@ constexpr T maxComponent(const V<T>& a) {
 }
 
 template <typename To, template <typename> class V, typename From>
-  requires VecType<V<From>>
+requires VecType<V<From>>
 constexpr V<To> vecCast(const V<From>& a) {
   V<To> r;
   for (int i = 0; i < V<From>::kSize; ++i) r[i] = static_cast<To>(a[i]);
