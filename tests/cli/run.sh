@@ -53,5 +53,32 @@ check info-welded 0 "$bin" info --json "$tmp/cube2.ply"
 expect_grep welded-closed "$tmp/out" '"closed":true'
 expect_grep welded-vertices "$tmp/out" '"vertices":8'
 
+# Real meshes (Debian's CGAL data, fetched by .ci/run): `info --json` against counts made
+# independently (a brute-force count over edge maps and union-find in
+# tests/mesh/topology_realmesh_test.cpp, and the meshes' known genus).
+if [[ -n ${TESSERA_MESHES:-} && -f $TESSERA_MESHES/armadillo.off ]]; then
+  while read -r file expect; do
+    check "info-$file" 0 "$bin" info --json "$TESSERA_MESHES/$file"
+    for kv in $expect; do expect_grep "$file-$kv" "$tmp/out" "\"${kv%%=*}\":${kv#*=}[,}]"; done
+  done <<'EOT'
+armadillo.off vertices=26002 edges=78000 faces=52000 boundary_loops=0 components=1 closed=true genus=0
+bunny00.off vertices=37706 edges=113112 faces=75408 boundary_loops=0 components=1 closed=true genus=0
+double-torus-example.off vertices=231 edges=453 faces=220 boundary_loops=0 components=1 closed=true genus=2
+3torus.off vertices=19 edges=46 faces=23 boundary_loops=0 components=1 closed=true genus=3
+elephant-with-holes.off vertices=2798 edges=7371 faces=4463 boundary_loops=106 components=1 closed=false genus=3
+mesh_with_border.off vertices=548 edges=1561 faces=1014 boundary_loops=1 components=1 closed=false genus=0
+cube-ouvert.off vertices=9 unreferenced_vertices=1 edges=17 faces=10 boundary_loops=1 components=1 genus=0
+EOT
+else
+  echo "TESSERA_MESHES not set: real-mesh checks skipped"
+fi
+
+# A generated Möbius strip is not orientable and has one boundary loop.
+check gen-moebius 0 "$bin" generate moebius --resolution 40 -o "$tmp/m.off"
+check info-moebius 0 "$bin" info --json "$tmp/m.off"
+expect_grep moebius-orientable "$tmp/out" '"orientable":false'
+expect_grep moebius-loops "$tmp/out" '"boundary_loops":1,'
+expect_grep moebius-genus "$tmp/out" '"genus":null'
+
 echo "$passed passed, $failed failed"
 [[ $failed -eq 0 ]]
