@@ -5,9 +5,9 @@
 
 namespace tessera::detail {
 
-void assertFailed(const char* expr, const char* message, std::source_location where) {
-  std::fprintf(stderr, "%s:%u: %s: assertion '%s' failed: %s\n", where.file_name(),
-               static_cast<unsigned>(where.line()), where.function_name(), expr, message);
+void assertFailed(const char* expr, const char* message, SourceLocation where) {
+  std::fprintf(stderr, "%s:%u: %s: assertion '%s' failed: %s\n", where.file, where.line,
+               where.function, expr, message);
   std::abort();
 }
 

@@ -2,7 +2,9 @@
 
 namespace tessera {
 
-Aabb boundingBox(std::span<const Vec3f> positions) { return Aabb::fromPoints(positions); }
+Aabb boundingBox(std::span<const Vec3f> positions) {
+  return Aabb::fromPoints(positions);
+}
 
 Aabb referencedBoundingBox(const PolygonMesh& mesh) {
   Aabb box;

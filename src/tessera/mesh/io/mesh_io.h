@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -38,10 +39,22 @@ std::string_view formatName(Format format);
 // Format from a file name's extension (".stl" gives kStlBinary; writers pick ascii by option).
 Format formatFromExtension(std::string_view path);
 
+// Returns the bytes of a file that a document refers to by `uri` (an OBJ's mtllib, a glTF's
+// external buffer), or an error naming it. The readers call it only when it is set; without it
+// external references are refused (a warning for OBJ material libraries, an error for glTF
+// buffers), which is what in-memory input from an untrusted source and the fuzzers want.
+using ResourceLoader = std::function<Expected<std::vector<uint8_t>>(const std::string& uri)>;
+
 struct ReadOptions {
   // Reject NaN/Inf coordinates instead of reporting them as a warning (`--strict`).
   bool strict = false;
+  // Resolves external files (see ResourceLoader); readMesh(path), readObjFile and readGltfFile
+  // set it to directoryResourceLoader(the file's directory) when it is empty.
+  ResourceLoader load_resource;
 };
+
+// A loader that reads `uri` relative to `directory` (an absolute uri is used as it is).
+ResourceLoader directoryResourceLoader(std::string directory);
 
 struct Material {
   std::string name;
@@ -58,7 +71,8 @@ struct MeshPart {
 };
 
 // A node of a file's hierarchy (glTF): local transform, parent, the parts it instances.
-// Parts are stored once in their own coordinates; nodes instance them.
+// Parts are stored once in their own coordinates; nodes instance them. readGltf lists nodes
+// in pre-order (a parent before its children), so world transforms take one forward pass.
 struct DocumentNode {
   std::string name;
   int32_t parent = -1;
@@ -97,6 +111,18 @@ Expected<MeshDocument> readGltf(std::span<const uint8_t> data, const std::string
 Expected<MeshDocument> readVrml(std::span<const uint8_t> data, const std::string& name,
                                 const ReadOptions& options = {});
 
+// OBJ and glTF from a file path: material libraries and external buffers are read relative to
+// the file's directory (unless options.load_resource is set).
+Expected<MeshDocument> readObjFile(const std::string& path, const ReadOptions& options = {});
+Expected<MeshDocument> readGltfFile(const std::string& path, const ReadOptions& options = {});
+
+// Instances every part under every node with the node's world transform (parent ∘ … ∘ local)
+// into one mesh: positions by the matrix, normals by its inverse transpose (renormalized), face
+// winding reversed under a mirroring transform (det < 0) so that outward stays outward. Parts
+// no node instances are dropped; one output part per (node, part). A document without nodes is
+// returned as it is. Fails only when the result would need more than 2^32 - 1 vertices/indices.
+Expected<MeshDocument> flattenDocument(const MeshDocument& document);
+
 struct WriteOptions {
   bool ascii = false;  // STL and PLY: ascii instead of binary
 };
@@ -107,6 +133,21 @@ Status writeMesh(const std::string& path, const PolygonMesh& mesh, Format format
 Status writeMesh(const std::string& path, const PolygonMesh& mesh, const WriteOptions& options = {});
 // Serialises to memory (round-trip tests and fuzzers use it).
 Expected<std::vector<uint8_t>> writeMeshToMemory(const PolygonMesh& mesh, Format format);
+
+// The per-format writers (mesh in, file bytes out). Each checks the mesh first (indices in range,
+// faces of ≥ 3 vertices, attribute sizes) and returns an error naming what is wrong.
+// OFF: "[ST][C][N]OFF" header as the attributes require; colours as decimals in [0, 1].
+Expected<std::vector<uint8_t>> writeOff(const PolygonMesh& mesh);
+// OBJ: v (with "r g b" when coloured), vt, vn and f v/vt/vn; per-corner uv/normals win over
+// per-vertex ones. Face colours and materials are not written (they need an .mtl file).
+Expected<std::vector<uint8_t>> writeObj(const PolygonMesh& mesh);
+// STL: polygons are fan-triangulated (face f gives triangles (f0, fi, fi+1)); facet normals are
+// computed from the triangle (zero for a degenerate one); attributes are dropped.
+Expected<std::vector<uint8_t>> writeStl(const PolygonMesh& mesh, bool ascii);
+// PLY: `format` is kPlyAscii, kPlyBinaryLittleEndian or kPlyBinaryBigEndian. float x y z
+// [nx ny nz] [uchar red green blue alpha] [float u v]; faces "list uchar int vertex_indices"
+// ("list uint int" when a face has more than 255 vertices) [uchar red green blue alpha].
+Expected<std::vector<uint8_t>> writePly(const PolygonMesh& mesh, Format format);
 
 // Reads a whole file into memory; the error names the file.
 Expected<std::vector<uint8_t>> readFileBytes(const std::string& path);

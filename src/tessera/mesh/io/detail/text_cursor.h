@@ -6,11 +6,13 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 
 #include "tessera/core/error.h"
 
@@ -20,6 +22,17 @@ class TextCursor {
  public:
   TextCursor(std::span<const uint8_t> data, const std::string& name)
       : p_(reinterpret_cast<const char*>(data.data())), end_(p_ + data.size()), name_(name) {}
+
+  // A saved place to come back to (look-ahead of a token or line).
+  struct Mark {
+    const char* p;
+    size_t line;
+  };
+  Mark mark() const { return {p_, line_}; }
+  void reset(Mark m) {
+    p_ = m.p;
+    line_ = m.line;
+  }
 
   bool atEnd() const { return p_ >= end_; }
   size_t line() const { return line_; }
@@ -84,6 +97,17 @@ class TextCursor {
     return {b, size_t(p_ - b)};
   }
 
+  // Like token() and tokenOnLine(), but a `comment` character also ends the word, for formats
+  // where a comment may follow a value without a space ("0.5#red" in OFF files).
+  std::string_view word(char comment = '#') {
+    skipWhitespace(comment);
+    return wordHere(comment);
+  }
+  std::string_view wordOnLine(char comment = '#') {
+    skipBlanks();
+    return wordHere(comment);
+  }
+
   template <typename T>
   static std::optional<T> parseNumber(std::string_view s) {
     if (s.empty()) return std::nullopt;
@@ -92,7 +116,7 @@ class TextCursor {
     if (*b == '+') ++b;  // from_chars rejects a leading '+', files use it
     T value{};
     auto [ptr, ec] = std::from_chars(b, e, value);
-    if (ec == std::errc::result_out_of_range && std::is_floating_point_v<T>) {
+    if (ec == std::errc::result_out_of_range && std::is_floating_point_v<T> && ptr == e) {
       // Overflowing literals ("1e999") become ±inf like strtod; counted as non-finite later.
       double d = std::strtod(std::string(s).c_str(), nullptr);
       return static_cast<T>(d);
@@ -113,11 +137,28 @@ class TextCursor {
   }
 
  private:
+  std::string_view wordHere(char comment) {
+    const char* b = p_;
+    while (p_ < end_ && !isSpace(*p_) && *p_ != comment) ++p_;
+    return {b, size_t(p_ - b)};
+  }
+
   const char* p_;
   const char* end_;
   const std::string& name_;
   size_t line_ = 1;
 };
+
+// ASCII case-insensitive comparison of a token with a lower-case keyword ("SOLID" == "solid").
+inline bool equalsNoCase(std::string_view token, std::string_view lower_keyword) {
+  if (token.size() != lower_keyword.size()) return false;
+  for (size_t i = 0; i < token.size(); ++i) {
+    char c = token[i];
+    if (c >= 'A' && c <= 'Z') c = char(c - 'A' + 'a');
+    if (c != lower_keyword[i]) return false;
+  }
+  return true;
+}
 
 // Clips a token for an error message ("'abc...'").
 inline std::string quoteToken(std::string_view t) {
