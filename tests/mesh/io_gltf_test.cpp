@@ -12,14 +12,14 @@
 #include <string>
 #include <vector>
 
+#include "io_test_support.h"
 #include "tessera/mesh/io/mesh_io.h"
 
 namespace tessera::io {
 namespace {
 
-std::span<const uint8_t> bytes(const std::string& s) {
-  return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
-}
+using testing::bytes;
+using testing::failsWith;
 
 std::string base64(const std::vector<uint8_t>& data) {
   static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
@@ -89,13 +89,6 @@ Expected<MeshDocument> readText(const std::string& text, bool strict = false) {
   ReadOptions options;
   options.strict = strict;
   return readGltf(bytes(text), "t.gltf", options);
-}
-
-::testing::AssertionResult failsWith(const Expected<MeshDocument>& r, const std::string& what) {
-  if (r) return ::testing::AssertionFailure() << "read succeeded, expected: " << what;
-  if (r.error() != what)
-    return ::testing::AssertionFailure() << "message\n  " << r.error() << "\nexpected\n  " << what;
-  return ::testing::AssertionSuccess();
 }
 
 // One triangle (0,0,0) (1,0,0) (0,1,0) with normals +z and ushort indices 0 1 2.

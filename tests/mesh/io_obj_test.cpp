@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "io_test_support.h"
 #include "tessera/mesh/io/mesh_io.h"
 
 namespace tessera::io {
 namespace {
 
-std::span<const uint8_t> bytes(const std::string& s) {
-  return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
-}
+using testing::bytes;
+using testing::failsWith;
 
 Expected<MeshDocument> readText(const std::string& text, bool strict = false) {
   ReadOptions options;
@@ -31,13 +31,6 @@ ResourceLoader memoryLoader(std::map<std::string, std::string> files) {
     if (it == files.end()) return Status::error(uri + ": no such file");
     return std::vector<uint8_t>(it->second.begin(), it->second.end());
   };
-}
-
-::testing::AssertionResult failsWith(const Expected<MeshDocument>& r, const std::string& what) {
-  if (r) return ::testing::AssertionFailure() << "read succeeded, expected: " << what;
-  if (r.error() != what)
-    return ::testing::AssertionFailure() << "message\n  " << r.error() << "\nexpected\n  " << what;
-  return ::testing::AssertionSuccess();
 }
 
 //  3---2

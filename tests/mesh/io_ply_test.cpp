@@ -9,14 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "io_test_support.h"
 #include "tessera/mesh/io/mesh_io.h"
 
 namespace tessera::io {
 namespace {
 
-std::span<const uint8_t> bytes(const std::string& s) {
-  return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
-}
+using testing::bytes;
+using testing::failsWith;
 
 // A binary file under construction: header text, then values in the chosen byte order.
 class Bin {
@@ -56,12 +56,6 @@ Expected<MeshDocument> read(const Bin& bin, bool strict = false) {
   return read(bin.data, strict);
 }
 
-::testing::AssertionResult failsWith(const Expected<MeshDocument>& r, const std::string& what) {
-  if (r) return ::testing::AssertionFailure() << "read succeeded, expected: " << what;
-  if (r.error() != what)
-    return ::testing::AssertionFailure() << "message\n  " << r.error() << "\nexpected\n  " << what;
-  return ::testing::AssertionSuccess();
-}
 std::string at(size_t offset) {
   return "t.ply: byte " + std::to_string(offset) + ": ";
 }

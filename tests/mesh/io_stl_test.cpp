@@ -8,21 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "io_test_support.h"
 #include "tessera/mesh/io/mesh_io.h"
 
 namespace tessera::io {
 namespace {
 
-std::span<const uint8_t> bytes(const std::string& s) {
-  return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
-}
-
-::testing::AssertionResult failsWith(const Expected<MeshDocument>& r, const std::string& what) {
-  if (r) return ::testing::AssertionFailure() << "read succeeded, expected: " << what;
-  if (r.error() != what)
-    return ::testing::AssertionFailure() << "message\n  " << r.error() << "\nexpected\n  " << what;
-  return ::testing::AssertionSuccess();
-}
+using testing::bytes;
+using testing::failsWith;
 
 Expected<MeshDocument> read(std::span<const uint8_t> data, bool strict = false) {
   ReadOptions options;

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "index_fixtures.h"
+
 #include <algorithm>
 #include <array>
 #include <numeric>
@@ -25,13 +27,7 @@ std::vector<Tri> exactTriangles(std::span<const uint32_t> idx) {
 }
 
 std::vector<uint32_t> grid(uint32_t w, uint32_t h) {
-  std::vector<uint32_t> idx;
-  for (uint32_t y = 0; y < h; ++y)
-    for (uint32_t x = 0; x < w; ++x) {
-      uint32_t a = y * (w + 1) + x, b = a + 1, c = a + w + 2, d = a + w + 1;
-      idx.insert(idx.end(), {a, b, c, a, c, d});
-    }
-  return idx;
+  return testing::gridTriangles(w, h);
 }
 
 std::vector<uint32_t> shuffledTriangles(std::vector<uint32_t> idx, uint32_t seed) {
