@@ -2,15 +2,14 @@
 // "Triangle Strips", seed 004 "Triangle stripping") against meshoptimizer's
 // meshopt_optimizeVertexCache and meshopt_stripify on the same index buffers.
 //
-//   build-gen/peer_vcache_peer --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build-bench/peer_vcache_peer --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 //
 // Meshes: a generated ~1M-triangle UV sphere and a ~1M-triangle grid with shuffled triangle
 // order (fixed seed), and, when present, /work/data/meshes/armadillo.off and bunny00.off in file
-// order (TESSERA_MESH_DIR overrides the folder), read with the small OFF parser below so the
-// bench does not depend on the io module. Counters: ACMR from our FIFO simulator at cache
-// sizes 16 and 32, and meshopt_analyzeVertexCache's ACMR/ATVR as an independent check; for
-// strips, vertices sent per triangle (restart markers excluded and included). After the runs a
-// table of medians and time ratios (ours / meshoptimizer) is printed.
+// order (TESSERA_MESHES overrides the folder), read with tessera::io::readMesh. Counters: ACMR from
+// our FIFO simulator at cache sizes 16 and 32, and meshopt_analyzeVertexCache's ACMR/ATVR as an
+// independent check; for strips, vertices sent per triangle (restart markers excluded and
+// included). After the runs a table of medians and time ratios (ours / meshoptimizer) is printed.
 #include <benchmark/benchmark.h>
 #include <meshoptimizer.h>
 
@@ -25,7 +24,9 @@
 #include <vector>
 
 #include "tessera/mesh/generators.h"
+#include "tessera/mesh/io/mesh_io.h"
 #include "tessera/mesh/strips.h"
+#include "tessera/mesh/triangulate.h"
 #include "tessera/mesh/vertex_cache.h"
 
 namespace {
@@ -38,36 +39,13 @@ struct BenchMesh {
   size_t vertex_count = 0;
 };
 
-// Minimal OFF reader: header "OFF", counts, vertices, faces "n i0 … i(n−1)" fanned into triangles.
+// A real mesh through the project's reader, polygons triangulated.
 bool readOffFile(const std::string& path, BenchMesh& mesh) {
-  std::ifstream in(path);
-  if (!in) return false;
-  std::string line, text;
-  while (std::getline(in, line)) {
-    auto hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    text += line;
-    text += '\n';
-  }
-  std::istringstream s(text);
-  std::string magic;
-  size_t nv = 0, nf = 0, ne = 0;
-  if (!(s >> magic) || magic != "OFF" || !(s >> nv >> nf >> ne)) return false;
-  for (size_t i = 0; i < nv; ++i) {
-    double x, y, z;
-    if (!(s >> x >> y >> z)) return false;
-  }
-  for (size_t f = 0; f < nf; ++f) {
-    size_t n;
-    if (!(s >> n) || n < 3) return false;
-    std::vector<uint32_t> face(n);
-    for (auto& v : face)
-      if (!(s >> v) || v >= nv) return false;
-    s.ignore(1 << 20, '\n');  // optional colour
-    for (size_t k = 1; k + 1 < n; ++k)
-      mesh.indices.insert(mesh.indices.end(), {face[0], face[k], face[k + 1]});
-  }
-  mesh.vertex_count = nv;
+  auto doc = io::readMesh(path);
+  if (!doc) return false;
+  TriangleMesh tri = triangulate(doc->mesh);
+  mesh.indices = std::move(tri.indices);
+  mesh.vertex_count = tri.positions.size();
   return true;
 }
 
@@ -100,7 +78,7 @@ std::vector<BenchMesh> loadMeshes() {
     g.indices = shuffleTriangles(g.indices, 2);
     meshes.push_back(std::move(g));
   }
-  const char* dir = std::getenv("TESSERA_MESH_DIR");
+  const char* dir = std::getenv("TESSERA_MESHES");
   std::string folder = dir ? dir : "/work/data/meshes";
   for (const char* name : {"armadillo", "bunny00"}) {
     BenchMesh m{name, {}, 0};
