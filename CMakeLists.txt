@@ -79,12 +79,7 @@ target_link_libraries(tessera_mesh PRIVATE tinyobjloader::tinyobjloader TinyGLTF
                       nlohmann_json::nlohmann_json)
 target_include_directories(tessera_mesh PRIVATE ${STB_INCLUDE_DIR})
 tessera_module(scene DEPS core geometry mesh)
-if(TARGET tessera_scene AND NOT TESSERA_SCENE_IS_INTERFACE)
-  get_target_property(scene_type tessera_scene TYPE)
-  if(scene_type STREQUAL "STATIC_LIBRARY")
-    target_link_libraries(tessera_scene PRIVATE nlohmann_json::nlohmann_json)
-  endif()
-endif()
+target_link_libraries(tessera_scene PRIVATE nlohmann_json::nlohmann_json)
 tessera_module(visibility DEPS core geometry mesh scene)
 
 # Every module, for the programs at the top (the CLI, benchmarks, fuzzers).

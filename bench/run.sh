@@ -9,7 +9,7 @@ meshes=${1:-}
 cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DTESSERA_TESTS=OFF -DTESSERA_PEERS=ON >/dev/null
 cmake --build build-bench -j"$(nproc)" >/dev/null
 args=(--benchmark_repetitions=5 --benchmark_report_aggregates_only=true --benchmark_color=false)
-for b in io_bench mesh_bench peer_obj_peer peer_vcache_peer; do
+for b in io_bench mesh_bench scene_bench cull_bench peer_obj_peer peer_vcache_peer peer_scene_peer; do
   echo "== $b"
   TESSERA_MESHES=${meshes:-${TESSERA_MESHES:-}} ./build-bench/$b "${args[@]}" 2>&1 | grep -E "_median|^Run|^CPU|^Load" || true
 done

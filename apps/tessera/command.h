@@ -26,5 +26,7 @@ using Action = std::function<int()>;
 Action addInfo(CLI::App& app);
 Action addConvert(CLI::App& app);
 Action addGenerate(CLI::App& app);
+Action addScene(CLI::App& app);
+Action addBench(CLI::App& app);
 
 }  // namespace tessera::cli

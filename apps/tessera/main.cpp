@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
   add(addInfo);
   add(addConvert);
   add(addGenerate);
+  add(addScene);
+  add(addBench);
 
   try {
     app.parse(argc, argv);

@@ -30,7 +30,7 @@ expect_grep() {  # expect_grep NAME FILE PATTERN
 check help 0 "$bin" --help
 check no-subcommand 2 "$bin"
 check unknown-flag 2 "$bin" info --no-such-flag x
-for sub in info convert generate; do check "$sub-help" 0 "$bin" "$sub" --help; done
+for sub in info convert generate scene bench; do check "$sub-help" 0 "$bin" "$sub" --help; done
 check missing-file 1 "$bin" info "$tmp/none.off"
 expect_grep missing-file-named "$tmp/err" "none.off"
 
@@ -79,6 +79,52 @@ check info-moebius 0 "$bin" info --json "$tmp/m.off"
 expect_grep moebius-orientable "$tmp/out" '"orientable":false'
 expect_grep moebius-loops "$tmp/out" '"boundary_loops":1,'
 expect_grep moebius-genus "$tmp/out" '"genus":null'
+
+# Scenes (issue 3 "CLI"): summary of a generated-only example scene, a mesh as a one-node scene,
+# save → load → save byte-identical, bad .tsc files exit 1 naming the file.
+scenes=$(cd "$(dirname "$0")/../../examples/scenes" && pwd)
+check scene-instanced 0 "$bin" scene --json "$scenes/instanced.json"
+for k in file format nodes by_kind depth meshes materials textures triangles unique_triangles bbox_min bbox_max; do
+  expect_grep "scene-key-$k" "$tmp/out" "\"$k\":"
+done
+expect_grep scene-format-json "$tmp/out" '"format":"json"'
+check scene-text 0 "$bin" scene "$scenes/instanced.json"
+expect_grep scene-text-triangles "$tmp/out" "triangles .* instanced, .* unique"
+check scene-mesh 0 "$bin" scene --json "$tmp/cube.off"
+expect_grep scene-mesh-nodes "$tmp/out" '"nodes":2,'
+expect_grep scene-mesh-geometry "$tmp/out" '"geometry":1,'
+expect_grep scene-mesh-triangles "$tmp/out" '"triangles":12,'
+check scene-save 0 "$bin" scene "$scenes/instanced.json" --save "$tmp/a.tsc"
+check scene-load-save 0 "$bin" scene "$tmp/a.tsc" --save "$tmp/b.tsc"
+check scene-roundtrip-cmp 0 cmp "$tmp/a.tsc" "$tmp/b.tsc"
+check scene-tsc-json 0 "$bin" scene --json "$tmp/b.tsc"
+expect_grep scene-format-tsc "$tmp/out" '"format":"tsc"'
+head -c 40 "$tmp/a.tsc" >"$tmp/trunc.tsc"
+check scene-truncated-tsc 1 "$bin" scene "$tmp/trunc.tsc"
+expect_grep scene-truncated-named "$tmp/err" "trunc.tsc"
+cp "$tmp/a.tsc" "$tmp/flip.tsc"
+printf '\xff\xff\xff\xff' | dd of="$tmp/flip.tsc" bs=1 seek=$(($(wc -c <"$tmp/a.tsc") - 8)) conv=notrunc 2>/dev/null
+check scene-corrupt-tsc 1 "$bin" scene "$tmp/flip.tsc"
+expect_grep scene-corrupt-named "$tmp/err" "flip.tsc"
+check scene-missing 1 "$bin" scene "$tmp/none.tsc"
+check scene-no-file 2 "$bin" scene
+
+# A glTF node hierarchy (parent → two instances of one triangle) and a glTF with a cycle.
+cat >"$tmp/t.gltf" <<'EOT'
+{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"name":"parent","translation":[1,0,0],"children":[1,2]},{"name":"a","mesh":0},{"name":"b","mesh":0,"scale":[2,2,2]}],"meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],"buffers":[{"byteLength":44,"uri":"data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAIAAAA="}],"bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":36},{"buffer":0,"byteOffset":36,"byteLength":6}],"accessors":[{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},{"bufferView":1,"componentType":5123,"count":3,"type":"SCALAR"}]}
+EOT
+check scene-gltf 0 "$bin" scene --json "$tmp/t.gltf"
+expect_grep scene-gltf-instances "$tmp/out" '"triangles":2,"unique_triangles":1,'
+sed 's/"scale":\[2,2,2\]}/"scale":[2,2,2],"children":[0]}/' "$tmp/t.gltf" >"$tmp/cycle.gltf"
+check scene-gltf-cycle 1 "$bin" scene "$tmp/cycle.gltf"
+expect_grep scene-gltf-cycle-why "$tmp/err" "cycle"
+
+# Scene-graph benchmark: the four keys of issue 3, and usage errors.
+check bench-sg-help 0 "$bin" bench scene-graph --help
+check bench-sg 0 "$bin" bench scene-graph --leaves 2000 --json
+for k in build_ms update_ms cull_ms visible_leaves; do expect_grep "bench-key-$k" "$tmp/out" "\"$k\":"; done
+check bench-no-sub 2 "$bin" bench
+check bench-bad-dirty 2 "$bin" bench scene-graph --dirty 2
 
 echo "$passed passed, $failed failed"
 [[ $failed -eq 0 ]]

@@ -10,6 +10,8 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
+#include <utility>
 
 namespace tessera {
 
@@ -55,24 +57,61 @@ using Vec4d = Vec4<double>;
 using Vec2i = Vec2<int32_t>;
 using Vec3i = Vec3<int32_t>;
 
-// Component-wise operators, written once for all three sizes.
+// Component-wise operations. Each is written out per component through `apply`, a fold over
+// the component indices known at compile time: no loop, no runtime index, so every operation is
+// a handful of instructions that the compiler inlines at -O2 (hot loops over millions of
+// vectors call these).
 template <typename V>
 concept VecType = requires {
   V::kSize;
 };
 
-#define TESSERA_VEC_BINOP(op)                                  \
-  template <template <typename> class V, typename T>           \
-  requires VecType<V<T>>                                       \
-  constexpr V<T> operator op(V<T> a, const V<T>& b) {          \
-    for (int i = 0; i < V<T>::kSize; ++i) a[i] = a[i] op b[i]; \
-    return a;                                                  \
-  }                                                            \
-  template <template <typename> class V, typename T>           \
-  requires VecType<V<T>>                                       \
-  constexpr V<T>& operator op##=(V<T>& a, const V<T>& b) {     \
-    for (int i = 0; i < V<T>::kSize; ++i) a[i] = a[i] op b[i]; \
-    return a;                                                  \
+namespace detail {
+template <template <typename> class V, typename T, int I>
+constexpr T& component(V<T>& v, std::integral_constant<int, I>) {
+  if constexpr (I == 0)
+    return v.x;
+  else if constexpr (I == 1)
+    return v.y;
+  else if constexpr (I == 2)
+    return v.z;
+  else
+    return v.w;
+}
+template <template <typename> class V, typename T, int I>
+constexpr const T& component(const V<T>& v, std::integral_constant<int, I>) {
+  if constexpr (I == 0)
+    return v.x;
+  else if constexpr (I == 1)
+    return v.y;
+  else if constexpr (I == 2)
+    return v.z;
+  else
+    return v.w;
+}
+// f(integral_constant<I>) for I = 0 .. N−1.
+template <int N, typename F>
+constexpr void forEachComponent(F&& f) {
+  [&]<int... I>(std::integer_sequence<int, I...>) {
+    (f(std::integral_constant<int, I>{}), ...);
+  }
+  (std::make_integer_sequence<int, N>{});
+}
+}  // namespace detail
+
+#define TESSERA_VEC_BINOP(op)                                                       \
+  template <template <typename> class V, typename T>                                \
+  requires VecType<V<T>>                                                            \
+  constexpr V<T> operator op(V<T> a, const V<T>& b) {                               \
+    detail::forEachComponent<V<T>::kSize>([&](auto i) {                             \
+      detail::component(a, i) = detail::component(a, i) op detail::component(b, i); \
+    });                                                                             \
+    return a;                                                                       \
+  }                                                                                 \
+  template <template <typename> class V, typename T>                                \
+  requires VecType<V<T>>                                                            \
+  constexpr V<T>& operator op##=(V<T>& a, const V<T>& b) {                          \
+    return a = a op b;                                                              \
   }
 TESSERA_VEC_BINOP(+)
 TESSERA_VEC_BINOP(-)
@@ -83,7 +122,7 @@ TESSERA_VEC_BINOP(/)
 template <template <typename> class V, typename T>
 requires VecType<V<T>>
 constexpr V<T> operator*(V<T> a, T s) {
-  for (int i = 0; i < V<T>::kSize; ++i) a[i] *= s;
+  detail::forEachComponent<V<T>::kSize>([&](auto i) { detail::component(a, i) *= s; });
   return a;
 }
 template <template <typename> class V, typename T>
@@ -94,7 +133,7 @@ constexpr V<T> operator*(T s, V<T> a) {
 template <template <typename> class V, typename T>
 requires VecType<V<T>>
 constexpr V<T> operator/(V<T> a, T s) {
-  for (int i = 0; i < V<T>::kSize; ++i) a[i] /= s;
+  detail::forEachComponent<V<T>::kSize>([&](auto i) { detail::component(a, i) /= s; });
   return a;
 }
 template <template <typename> class V, typename T>
@@ -110,15 +149,19 @@ constexpr V<T>& operator/=(V<T>& a, T s) {
 template <template <typename> class V, typename T>
 requires VecType<V<T>>
 constexpr V<T> operator-(V<T> a) {
-  for (int i = 0; i < V<T>::kSize; ++i) a[i] = -a[i];
+  detail::forEachComponent<V<T>::kSize>(
+      [&](auto i) { detail::component(a, i) = -detail::component(a, i); });
   return a;
 }
 
+// Summed left to right (x, then y, z, w): the same rounding on every target.
 template <template <typename> class V, typename T>
 requires VecType<V<T>>
 constexpr T dot(const V<T>& a, const V<T>& b) {
-  T s = a[0] * b[0];
-  for (int i = 1; i < V<T>::kSize; ++i) s += a[i] * b[i];
+  T s = a.x * b.x;
+  detail::forEachComponent<V<T>::kSize>([&](auto i) {
+    if constexpr (decltype(i)::value > 0) s += detail::component(a, i) * detail::component(b, i);
+  });
   return s;
 }
 template <typename T>
@@ -152,13 +195,17 @@ requires VecType<V<T>> V<T> normalize(const V<T>& a) {
 template <template <typename> class V, typename T>
 requires VecType<V<T>>
 constexpr V<T> min(V<T> a, const V<T>& b) {
-  for (int i = 0; i < V<T>::kSize; ++i) a[i] = std::min(a[i], b[i]);
+  detail::forEachComponent<V<T>::kSize>([&](auto i) {
+    detail::component(a, i) = std::min(detail::component(a, i), detail::component(b, i));
+  });
   return a;
 }
 template <template <typename> class V, typename T>
 requires VecType<V<T>>
 constexpr V<T> max(V<T> a, const V<T>& b) {
-  for (int i = 0; i < V<T>::kSize; ++i) a[i] = std::max(a[i], b[i]);
+  detail::forEachComponent<V<T>::kSize>([&](auto i) {
+    detail::component(a, i) = std::max(detail::component(a, i), detail::component(b, i));
+  });
   return a;
 }
 template <template <typename> class V, typename T>
@@ -169,15 +216,16 @@ constexpr V<T> lerp(const V<T>& a, const V<T>& b, T t) {
 template <template <typename> class V, typename T>
 requires VecType<V<T>>
 bool isFinite(const V<T>& a) {
-  for (int i = 0; i < V<T>::kSize; ++i)
-    if (!std::isfinite(a[i])) return false;
-  return true;
+  bool ok = true;
+  detail::forEachComponent<V<T>::kSize>(
+      [&](auto i) { ok = ok && std::isfinite(detail::component(a, i)); });
+  return ok;
 }
 template <template <typename> class V, typename T>
 requires VecType<V<T>>
 constexpr T maxComponent(const V<T>& a) {
-  T m = a[0];
-  for (int i = 1; i < V<T>::kSize; ++i) m = std::max(m, a[i]);
+  T m = a.x;
+  detail::forEachComponent<V<T>::kSize>([&](auto i) { m = std::max(m, detail::component(a, i)); });
   return m;
 }
 

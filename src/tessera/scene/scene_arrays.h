@@ -48,7 +48,7 @@ struct SceneArrays {
   // For kSwitch and kLod slots: the index (0, 1, …) among the node's children of the child that
   // is traversed, or kNoSlot for none; ignored for other kinds.
   std::span<const uint32_t> active_child;
-  std::span<const Transform> world;  // world transform (parent ∘ local)
+  std::span<const Transform> world;      // world transform (parent ∘ local)
   std::span<const Sphere> world_sphere;  // world bounding sphere; empty (radius < 0) if no geometry
   std::span<const Aabb> world_box;       // world bounding box; empty if no geometry
 
