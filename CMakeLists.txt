@@ -108,12 +108,11 @@ if(TESSERA_TESTS)
       target_link_libraries(test_${m} PRIVATE tessera::${m} GTest::gtest GTest::gtest_main
                             tessera_options)
       target_compile_definitions(test_${m} PRIVATE
-                                 TESSERA_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+                                 TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
       gtest_discover_tests(test_${m} DISCOVERY_TIMEOUT 60)
     endif()
   endforeach()
-  add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/run.sh $<TARGET_FILE:tessera>
-           ${PROJECT_SOURCE_DIR}/tests/data)
+  add_test(NAME cli COMMAND ${PROJECT_SOURCE_DIR}/tests/cli/run.sh $<TARGET_FILE:tessera>)
 endif()
 
 if(TESSERA_BENCH)

@@ -1,9 +1,8 @@
 #!/usr/bin/env bash
 # End-to-end checks of the tessera command line: exit codes, --help, --json keys.
-# Usage: run.sh TESSERA DATA_DIR
+# Usage: run.sh TESSERA   (TESSERA_MESHES=DIR adds the real-mesh checks)
 set -uo pipefail
 bin=$1
-data=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 passed=0

@@ -15,7 +15,7 @@ namespace tessera {
 namespace {
 
 const std::filesystem::path kExamples =
-    std::filesystem::path(TESSERA_TEST_DATA) / "../../examples/scenes";
+    std::filesystem::path(TESSERA_SOURCE_DIR) / "examples/scenes";
 
 NodeId findNode(const Scene& s, const std::string& name) {
   for (NodeId n : testing::preorder(s))

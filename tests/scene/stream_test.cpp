@@ -383,8 +383,8 @@ TEST(Stream, FuzzCorpusLoads) {
       return b;
     }());
   }
-  std::filesystem::path dir = std::filesystem::path(TESSERA_TEST_DATA) / "../../fuzz/corpus/tsc";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no corpus at " << dir;
+  std::filesystem::path dir = std::filesystem::path(TESSERA_SOURCE_DIR) / "fuzz/corpus/tsc";
+  ASSERT_TRUE(std::filesystem::exists(dir)) << "no corpus at " << dir;
   int loaded = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     std::ifstream in(e.path(), std::ios::binary);
