@@ -86,9 +86,7 @@ std::vector<uint8_t> glbWith(std::string json, std::vector<uint8_t> bin) {
 }
 
 Expected<MeshDocument> readText(const std::string& text, bool strict = false) {
-  ReadOptions options;
-  options.strict = strict;
-  return readGltf(bytes(text), "t.gltf", options);
+  return testing::readWith(readGltf, text, "t.gltf", strict);
 }
 
 // One triangle (0,0,0) (1,0,0) (0,1,0) with normals +z and ushort indices 0 1 2.

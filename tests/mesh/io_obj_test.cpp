@@ -19,9 +19,7 @@ using testing::bytes;
 using testing::failsWith;
 
 Expected<MeshDocument> readText(const std::string& text, bool strict = false) {
-  ReadOptions options;
-  options.strict = strict;
-  return readObj(bytes(text), "t.obj", options);
+  return testing::readWith(readObj, text, "t.obj", strict);
 }
 
 // A loader over in-memory files; unknown names fail like a missing file.

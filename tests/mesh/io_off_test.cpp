@@ -16,9 +16,7 @@ using testing::bytes;
 using testing::failsWith;
 
 Expected<MeshDocument> readText(const std::string& text, bool strict = false) {
-  ReadOptions options;
-  options.strict = strict;
-  return readOff(bytes(text), "t.off", options);
+  return testing::readWith(readOff, text, "t.off", strict);
 }
 
 TEST(Off, ReadsQuadWithCommentsAndCountsOnTheHeaderLine) {

@@ -24,4 +24,15 @@ inline ::testing::AssertionResult failsWith(const Expected<MeshDocument>& r,
   return ::testing::AssertionSuccess();
 }
 
+using Reader = Expected<MeshDocument> (*)(std::span<const uint8_t>, const std::string&,
+                                          const ReadOptions&);
+
+// Reads `text` with one reader, as the file `name`, strict or not.
+inline Expected<MeshDocument> readWith(Reader reader, const std::string& text,
+                                       const std::string& name, bool strict) {
+  ReadOptions options;
+  options.strict = strict;
+  return reader(bytes(text), name, options);
+}
+
 }  // namespace tessera::io::testing

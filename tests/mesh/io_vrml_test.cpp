@@ -17,9 +17,7 @@ using testing::bytes;
 using testing::failsWith;
 
 Expected<MeshDocument> readText(const std::string& text, bool strict = false) {
-  ReadOptions options;
-  options.strict = strict;
-  return readVrml(bytes(text), "t.wrl", options);
+  return testing::readWith(readVrml, text, "t.wrl", strict);
 }
 
 void expectNear(const Vec3f& a, const Vec3f& b) {
