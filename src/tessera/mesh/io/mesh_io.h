@@ -1,10 +1,11 @@
 // Mesh file reading and writing — seed 000 "File formats" (face sets: STL, VRML; shared
 // vertex: OFF, OBJ, VRML) plus PLY and glTF 2.0.
 //
-// Every reader parses from memory (the fuzzers call exactly that) and returns Expected<MeshDocument>.
-// Errors name the file and the place: "name:LINE: ..." for text formats, "name: byte OFFSET: ..."
-// for binary ones, then what is wrong. Readers never trust a count in a header: before reserving
-// memory for N elements they check that the rest of the file can hold N of them.
+// Every reader parses from memory (the fuzzers call exactly that) and returns
+// Expected<MeshDocument>. Errors name the file and the place: "name:LINE: ..." for text formats,
+// "name: byte OFFSET: ..." for binary ones, then what is wrong. Readers never trust a count in a
+// header: before reserving memory for N elements they check that the rest of the file can hold N of
+// them.
 #pragma once
 
 #include <cstdint>
@@ -84,10 +85,10 @@ struct MeshDocument {
   PolygonMesh mesh;
   Format format = Format::kUnknown;
   std::vector<Material> materials;
-  std::vector<MeshPart> parts;       // may be empty (the whole mesh is one part)
-  std::vector<DocumentNode> nodes;   // empty unless the file has a hierarchy
-  uint64_t nonfinite_values = 0;     // NaN/Inf coordinates seen (kept; rejected if strict)
-  std::vector<std::string> warnings; // non-fatal findings, each naming the place
+  std::vector<MeshPart> parts;        // may be empty (the whole mesh is one part)
+  std::vector<DocumentNode> nodes;    // empty unless the file has a hierarchy
+  uint64_t nonfinite_values = 0;      // NaN/Inf coordinates seen (kept; rejected if strict)
+  std::vector<std::string> warnings;  // non-fatal findings, each naming the place
 };
 
 // Reads a file, the format from its contents where they tell (PLY, glTF-binary, STL
@@ -130,7 +131,8 @@ struct WriteOptions {
 // Writes OFF, OBJ, STL or PLY, chosen by `format` (kStlAscii/kStlBinary, kPlyAscii/kPly*Endian).
 Status writeMesh(const std::string& path, const PolygonMesh& mesh, Format format);
 // Format from the extension, ascii/binary from options.
-Status writeMesh(const std::string& path, const PolygonMesh& mesh, const WriteOptions& options = {});
+Status writeMesh(const std::string& path, const PolygonMesh& mesh,
+                 const WriteOptions& options = {});
 // Serialises to memory (round-trip tests and fuzzers use it).
 Expected<std::vector<uint8_t>> writeMeshToMemory(const PolygonMesh& mesh, Format format);
 
