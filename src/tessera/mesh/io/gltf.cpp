@@ -809,12 +809,7 @@ Expected<MeshDocument> readGltf(std::span<const uint8_t> data, const std::string
 Expected<MeshDocument> readGltfFile(const std::string& path, const ReadOptions& options) {
   auto bytes = readFileBytes(path);
   if (!bytes) return bytes.status();
-  ReadOptions with_loader = options;
-  if (!with_loader.load_resource) {
-    with_loader.load_resource =
-        directoryResourceLoader(std::filesystem::path(path).parent_path().string());
-  }
-  return readGltf(*bytes, path, with_loader);
+  return readGltf(*bytes, path, withLoaderBeside(path, options));
 }
 
 }  // namespace tessera::io

@@ -152,13 +152,8 @@ Expected<MeshDocument> readMeshFromMemory(std::span<const uint8_t> data, const s
 Expected<MeshDocument> readMesh(const std::string& path, const ReadOptions& options) {
   auto bytes = readFileBytes(path);
   if (!bytes) return bytes.status();
-  ReadOptions with_loader = options;
-  if (!with_loader.load_resource) {
-    const size_t slash = path.find_last_of('/');
-    with_loader.load_resource =
-        directoryResourceLoader(slash == std::string::npos ? "." : path.substr(0, slash));
-  }
-  return readMeshFromMemory(*bytes, path, formatFromExtension(path), with_loader);
+  return readMeshFromMemory(*bytes, path, formatFromExtension(path),
+                            withLoaderBeside(path, options));
 }
 
 Expected<std::vector<uint8_t>> writeMeshToMemory(const PolygonMesh& mesh, Format format) {

@@ -56,6 +56,8 @@ struct ReadOptions {
 
 // A loader that reads `uri` relative to `directory` (an absolute uri is used as it is).
 ResourceLoader directoryResourceLoader(std::string directory);
+// `options` with load_resource set to read beside the file at `path`, unless it is already set.
+ReadOptions withLoaderBeside(const std::string& path, ReadOptions options);
 
 struct Material {
   std::string name;

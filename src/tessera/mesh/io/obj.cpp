@@ -588,12 +588,7 @@ Expected<MeshDocument> readObj(std::span<const uint8_t> data, const std::string&
 Expected<MeshDocument> readObjFile(const std::string& path, const ReadOptions& options) {
   auto bytes = readFileBytes(path);
   if (!bytes) return bytes.status();
-  ReadOptions with_loader = options;
-  if (!with_loader.load_resource) {
-    with_loader.load_resource =
-        directoryResourceLoader(std::filesystem::path(path).parent_path().string());
-  }
-  return readObj(*bytes, path, with_loader);
+  return readObj(*bytes, path, withLoaderBeside(path, options));
 }
 
 }  // namespace tessera::io

@@ -26,4 +26,11 @@ ResourceLoader directoryResourceLoader(std::string directory) {
   };
 }
 
+ReadOptions withLoaderBeside(const std::string& path, ReadOptions options) {
+  if (!options.load_resource)
+    options.load_resource =
+        directoryResourceLoader(std::filesystem::path(path).parent_path().string());
+  return options;
+}
+
 }  // namespace tessera::io
