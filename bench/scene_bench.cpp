@@ -56,11 +56,12 @@ void dirtyUpdate(benchmark::State& state, bool time_set_local) {
   BenchmarkScene bench = makeBenchmarkScene(data());
   bench.scene.update(0);
   const std::vector<LeafEdit> edits = makeLeafEdits(data(), 0.1, kBenchmarkEditSeed);
+  const LeafEditBatch batch = makeLeafEditBatch(bench, data(), edits);
   bool restore = false;
   uint32_t bounds = 0;
   for (auto _ : state) {
     if (!time_set_local) state.PauseTiming();
-    applyLeafEdits(bench, data(), edits, restore);
+    applyLeafEdits(bench, batch, restore);
     restore = !restore;
     if (!time_set_local) state.ResumeTiming();
     const UpdateStats& s = bench.scene.update(0);

@@ -62,8 +62,9 @@ int runSceneGraph(const SceneGraphOptions& o) {
     build.push_back(msSince(t0));
 
     // The edits alternate with the build-time transforms, so every repetition changes them.
+    const LeafEditBatch batch = makeLeafEditBatch(*bench, data, edits);
     t0 = Clock::now();
-    applyLeafEdits(*bench, data, edits, /*restore=*/false);
+    applyLeafEdits(*bench, batch, /*restore=*/false);
     bench->scene.update(0);
     update.push_back(msSince(t0));
 

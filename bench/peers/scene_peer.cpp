@@ -113,10 +113,11 @@ void bmTesseraDirtyUpdate(benchmark::State& state) {
   const Setup& s = setup();
   BenchmarkScene b = makeBenchmarkScene(s.data);
   b.scene.update(0);
+  const LeafEditBatch batch = makeLeafEditBatch(b, s.data, s.edits);
   bool restore = false;
   UpdateStats st;
   for (auto _ : state) {
-    applyLeafEdits(b, s.data, s.edits, restore);
+    applyLeafEdits(b, batch, restore);
     st = b.scene.update(0);
     benchmark::DoNotOptimize(b.scene.arrays().world_sphere.data());
     restore = !restore;

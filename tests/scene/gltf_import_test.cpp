@@ -120,5 +120,54 @@ TEST(GltfImport, ImportedSceneStreamsByteIdentically) {
   EXPECT_EQ(*saveScene(*l), *b);
 }
 
+// A perspective camera on a node rotated 90° about +y and moved to (10, 0, 0): glTF cameras look
+// down their node's −z, so the camera looks along −x from (10, 0, 0) with +y up (hand-computed).
+TEST(GltfImport, ImportsPerspectiveCameras) {
+  const std::string gltf = R"({"asset": {"version": "2.0"},
+   "cameras": [{"name": "cam", "type": "perspective",
+                "perspective": {"yfov": 0.8, "aspectRatio": 1.5, "znear": 0.25, "zfar": 40}},
+               {"type": "orthographic",
+                "orthographic": {"xmag": 2, "ymag": 2, "znear": 0, "zfar": 10}},
+               {"type": "perspective", "perspective": {"yfov": 0.5, "znear": 2}}],
+   "nodes": [{"name": "eye", "camera": 0, "translation": [10, 0, 0],
+              "rotation": [0, 0.7071068, 0, 0.7071068]},
+             {"name": "ortho", "camera": 1},
+             {"name": "far", "camera": 2}],
+   "scenes": [{"nodes": [0, 1, 2]}], "scene": 0})";
+  auto s = importGltf(bytes(gltf), "cam.gltf");
+  ASSERT_TRUE(s.hasValue()) << s.error();
+  s->update(0);
+  std::vector<NodeId> cams;
+  for (NodeId n : testing::preorder(*s))
+    if (s->kind(n) == NodeKind::kCamera) cams.push_back(n);
+  ASSERT_EQ(cams.size(), 2u);  // the orthographic one is skipped
+  EXPECT_EQ(s->name(cams[0]), "cam");
+  EXPECT_EQ(s->name(s->parent(cams[0])), "eye");
+  const CameraNodeParams& p = s->camera(cams[0]);
+  EXPECT_FLOAT_EQ(p.fov_y, 0.8f);
+  EXPECT_FLOAT_EQ(p.aspect, 1.5f);
+  EXPECT_FLOAT_EQ(p.near, 0.25f);
+  EXPECT_FLOAT_EQ(p.far, 40.0f);
+  auto f = s->cameraFrame(cams[0]);
+  ASSERT_TRUE(f.hasValue());
+  EXPECT_NEAR(f->eye.x, 10, 1e-5);
+  EXPECT_NEAR(f->direction.x, -1, 1e-5);
+  EXPECT_NEAR(f->direction.z, 0, 1e-5);
+  EXPECT_NEAR(f->up.y, 1, 1e-5);
+  // No aspectRatio: the default; no zfar: 1e6 · znear.
+  EXPECT_FLOAT_EQ(s->camera(cams[1]).aspect, CameraNodeParams{}.aspect);
+  EXPECT_FLOAT_EQ(s->camera(cams[1]).far, 2e6f);
+}
+
+TEST(GltfImport, BadCameraNamesItAndTheFile) {
+  const std::string gltf = R"({"asset": {"version": "2.0"},
+   "cameras": [{"type": "perspective", "perspective": {"yfov": -1, "znear": 1}}],
+   "nodes": [{"camera": 0}], "scenes": [{"nodes": [0]}], "scene": 0})";
+  auto s = importGltf(bytes(gltf), "badcam.gltf");
+  ASSERT_FALSE(s.hasValue());
+  EXPECT_NE(s.error().find("badcam.gltf"), std::string::npos) << s.error();
+  EXPECT_NE(s.error().find("camera 0"), std::string::npos) << s.error();
+}
+
 }  // namespace
 }  // namespace tessera

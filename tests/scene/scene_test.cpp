@@ -7,9 +7,15 @@
 
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <memory>
 #include <random>
+#include <span>
+#include <vector>
+
+#include "tessera/core/parallel.h"
+#include "tessera/scene/bench_scene.h"
 
 namespace tessera {
 namespace {
@@ -277,6 +283,79 @@ TEST(SceneUpdate, DirtyUpdateRecomputesOnlyDirtyPathsAndSubtrees) {
   EXPECT_EQ(s.transforms_recomputed, 2u);
   EXPECT_EQ(s.bounds_recomputed, 5u);
   expectMatchesBruteForce(scene);
+}
+
+// setLocals = setLocal in a loop (repeated ids: the last wins); a bad entry changes nothing.
+TEST(SceneEdits, SetLocalsEqualsSetLocalInALoopAndIsAllOrNothing) {
+  RandomScene a(515), b(515);
+  for (int i = 0; i < 300; ++i) {
+    a.add();
+    b.add();
+  }
+  a.scene.update();
+  b.scene.update();
+  std::mt19937 rng(3);
+  std::vector<NodeId> ids;
+  std::vector<Transform> ts;
+  for (int i = 0; i < 200; ++i) {
+    ids.push_back(a.pick());
+    ts.push_back(randomTransform(rng));
+  }
+  for (size_t i = 0; i < ids.size(); ++i) ASSERT_TRUE(a.scene.setLocal(ids[i], ts[i]).isOk());
+  ASSERT_TRUE(b.scene.setLocals(ids, ts).isOk());
+  a.scene.update();
+  b.scene.update();
+  SceneArrays sa = a.scene.arrays(), sb = b.scene.arrays();
+  ASSERT_EQ(sa.size(), sb.size());
+  for (size_t s = 0; s < sa.size(); ++s) {
+    ASSERT_EQ(std::memcmp(&sa.world[s], &sb.world[s], sizeof(Transform)), 0) << s;
+    ASSERT_EQ(std::memcmp(&sa.world_box[s], &sb.world_box[s], sizeof(Aabb)), 0) << s;
+  }
+  expectMatchesBruteForce(b.scene);
+
+  // Entry 1 is a shear: an error naming the entry, and entry 0 was not applied either.
+  const Transform before = b.scene.local(ids[0]);
+  Transform shear = randomTransform(rng);
+  shear.rotation[0][1] += 0.5f;
+  std::vector<NodeId> two{ids[0], ids[1]};
+  std::vector<Transform> bad{randomTransform(rng), shear};
+  Status st = b.scene.setLocals(two, bad);
+  ASSERT_FALSE(st.isOk());
+  EXPECT_NE(st.message().find("entry 1"), std::string::npos) << st.message();
+  EXPECT_EQ(std::memcmp(&b.scene.local(ids[0]), &before, sizeof(Transform)), 0);
+  EXPECT_FALSE(b.scene.setLocals(two, std::span<const Transform>(bad).first(1)).isOk());
+  EXPECT_FALSE(b.scene.setLocals(std::vector<NodeId>{NodeId{999999}}, bad).isOk());
+  // Huge but finite translations are fine (the finiteness shortcut must not reject them).
+  Transform far = randomTransform(rng);
+  far.translation = {3e38f, 3e38f, -3e38f};
+  EXPECT_TRUE(b.scene.setLocal(ids[0], far).isOk());
+}
+
+// Big enough for the parallel paths of update() (thousands of dirty leaves, more pending
+// interior nodes than one chunk): equal to brute force, and bit-identical on 1 thread and on
+// all of them.
+TEST(SceneUpdate, ParallelUpdateIsBitIdenticalToOneThreadAndEqualsBruteForce) {
+  const BenchmarkSceneData data = makeBenchmarkSceneData(benchmarkShape(20000), 77);
+  const std::vector<LeafEdit> edits = makeLeafEdits(data, 0.3, 78);
+  auto run = [&](int threads) {
+    ThreadLimit limit(threads);
+    auto bench = std::make_unique<BenchmarkScene>(makeBenchmarkScene(data));
+    bench->scene.update();
+    applyLeafEdits(*bench, makeLeafEditBatch(*bench, data, edits), /*restore=*/false);
+    const UpdateStats& st = bench->scene.update();
+    EXPECT_EQ(st.transforms_recomputed, edits.size());
+    return bench;
+  };
+  auto one = run(1);
+  auto all = run(0);
+  expectMatchesBruteForce(all->scene);
+  SceneArrays a = one->scene.arrays(), b = all->scene.arrays();
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t s = 0; s < a.size(); ++s) {
+    ASSERT_EQ(std::memcmp(&a.world[s], &b.world[s], sizeof(Transform)), 0) << s;
+    ASSERT_EQ(std::memcmp(&a.world_box[s], &b.world_box[s], sizeof(Aabb)), 0) << s;
+    ASSERT_EQ(std::memcmp(&a.world_sphere[s], &b.world_sphere[s], sizeof(Sphere)), 0) << s;
+  }
 }
 
 TEST(SceneUpdate, RemovingAChildShrinksTheParentBound) {

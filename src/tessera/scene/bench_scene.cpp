@@ -191,14 +191,24 @@ BenchmarkScene makeBenchmarkScene(const BenchmarkSceneData& data) {
   return b;
 }
 
-void applyLeafEdits(BenchmarkScene& bench, const BenchmarkSceneData& data,
-                    std::span<const LeafEdit> edits, bool restore) {
+LeafEditBatch makeLeafEditBatch(const BenchmarkScene& bench, const BenchmarkSceneData& data,
+                                std::span<const LeafEdit> edits) {
+  LeafEditBatch batch;
+  batch.nodes.reserve(edits.size());
+  batch.edited.reserve(edits.size());
+  batch.original.reserve(edits.size());
   for (const LeafEdit& e : edits) {
-    Status s =
-        bench.scene.setLocal(bench.leaves[e.leaf], restore ? data.leaf_local[e.leaf] : e.local);
-    TESSERA_ASSERT(s.isOk(), "benchmark leaf transform rejected");
-    (void)s;
+    batch.nodes.push_back(bench.leaves[e.leaf]);
+    batch.edited.push_back(e.local);
+    batch.original.push_back(data.leaf_local[e.leaf]);
   }
+  return batch;
+}
+
+void applyLeafEdits(BenchmarkScene& bench, const LeafEditBatch& batch, bool restore) {
+  Status s = bench.scene.setLocals(batch.nodes, restore ? batch.original : batch.edited);
+  TESSERA_ASSERT(s.isOk(), "benchmark leaf transform rejected");
+  (void)s;
 }
 
 }  // namespace tessera

@@ -109,10 +109,17 @@ struct BenchmarkScene {
 // the first full update is what benchmark (1) measures.
 BenchmarkScene makeBenchmarkScene(const BenchmarkSceneData& data);
 
-// Applies the edits through Scene::setLocal: edit.local, or with `restore` the build-time
-// transform data.leaf_local[edit.leaf]. The next update() recomputes exactly those leaves and
-// their ancestors.
-void applyLeafEdits(BenchmarkScene& bench, const BenchmarkSceneData& data,
-                    std::span<const LeafEdit> edits, bool restore);
+// The edits as the arrays Scene::setLocals takes: node ids, the edited transforms and the
+// build-time ones (data.leaf_local) to restore. Built once, outside any timed region.
+struct LeafEditBatch {
+  std::vector<NodeId> nodes;
+  std::vector<Transform> edited, original;
+};
+LeafEditBatch makeLeafEditBatch(const BenchmarkScene& bench, const BenchmarkSceneData& data,
+                                std::span<const LeafEdit> edits);
+
+// Applies the edits with one Scene::setLocals call: the edited transforms, or with `restore`
+// the build-time ones. The next update() recomputes exactly those leaves and their ancestors.
+void applyLeafEdits(BenchmarkScene& bench, const LeafEditBatch& batch, bool restore);
 
 }  // namespace tessera

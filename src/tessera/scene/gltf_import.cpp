@@ -114,6 +114,12 @@ Transform toFloat(const Transformd& t) {
 
 }  // namespace
 
+namespace {
+// A glTF perspective camera without zfar has an infinite far plane; camera nodes hold a finite
+// one, this many times znear (the depth mapping keeps ~1e-6 relative precision there).
+constexpr float kInfiniteFarFactor = 1e6f;
+}  // namespace
+
 Expected<Scene> importDocument(const io::MeshDocument& doc, const std::string& name,
                                const GltfImportOptions& options) {
   Scene scene;
@@ -195,6 +201,20 @@ Expected<Scene> importDocument(const io::MeshDocument& doc, const std::string& n
           similar ? sharedHandle(size_t(p)) : scene.addMesh(bake(partMesh(size_t(p)), residual));
       auto id = scene.addGeometry(*g, mesh, material(size_t(p)), {}, partName(size_t(p)));
       if (!id) return Status::errorf("{}: {}: {}", name, label, id.error());
+    }
+    if (dn.camera >= 0) {
+      if (size_t(dn.camera) >= doc.cameras.size())
+        return Status::errorf("{}: {}: camera {} does not exist", name, label, dn.camera);
+      const io::DocumentCamera& c = doc.cameras[size_t(dn.camera)];
+      if (!c.orthographic) {
+        CameraNodeParams params;
+        params.fov_y = c.yfov;
+        params.aspect = c.aspect > 0 ? c.aspect : params.aspect;
+        params.near = c.znear;
+        params.far = c.zfar > 0 ? c.zfar : kInfiniteFarFactor * c.znear;
+        auto id = scene.addCamera(*g, params, {}, c.name);
+        if (!id) return Status::errorf("{}: {}: camera: {}", name, label, id.error());
+      }
     }
   }
   return scene;

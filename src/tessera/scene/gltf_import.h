@@ -18,8 +18,14 @@
 // winding reversed when det B < 0), and without it the import fails naming the node. Children
 // are unaffected either way: their transforms compose with S and their own residuals are
 // computed from their world matrices. A singular matrix (det A = 0) is an error naming the
-// node. glTF cameras and textures are not imported yet (MeshDocument does not carry cameras;
-// texture URIs are kept by the mesh reader but not decoded here).
+// node.
+//
+// Cameras. A node's perspective camera becomes a camera child of its group (looking down the
+// node's −z, +y up, as in glTF): yfov, aspectRatio (the default 1 when the file leaves it to
+// the viewport), znear, and zfar (1e6·znear when the file gives an infinite far plane). A
+// non-similarity residual of the node does not apply to its camera. Orthographic cameras are
+// skipped (camera nodes are perspective; the renderer takes an orthographic Camera directly).
+// Textures are not decoded here (the mesh reader keeps their URIs).
 #pragma once
 
 #include <cstdint>

@@ -16,6 +16,8 @@
 #include <cstring>
 #include <utility>
 
+#include "tessera/core/parallel.h"
+
 namespace tessera {
 
 namespace {
@@ -23,6 +25,7 @@ namespace {
 constexpr uint8_t kDirtyTransform = 1;  // the subtree's world transforms must be recomputed
 constexpr uint8_t kDirtyBound = 2;      // this node's bounds (and its ancestors') must be
 constexpr uint8_t kPending = 4;         // marked for the children-first bound pass
+static_assert((kDirtyTransform | kDirtyBound | kPending) < 8, "the flag scan reads the low 3 bits");
 
 bool canHaveChildren(NodeKind k) {
   return k == NodeKind::kGroup || k == NodeKind::kSwitch || k == NodeKind::kLod ||
@@ -49,27 +52,43 @@ const char* kindName(NodeKind k) {
   return "?";
 }
 
+// Straight-line code: setLocal runs it per call and the generic Vec3 helpers were a fifth of
+// the dirty-update benchmark (perf). Any non-finite value makes `poison` NaN (x·0 is NaN for
+// ±inf and NaN), so the common case is one branch.
 Status checkTransform(const Transform& t) {
-  if (!std::isfinite(t.scale) || !(t.scale > 0))
-    return Status::errorf("transform scale {} is not finite and positive", t.scale);
-  if (!isFinite(t.translation)) return Status::error("transform translation is not finite");
   const Mat3f& r = t.rotation;
-  for (int i = 0; i < 3; ++i) {
-    if (!isFinite(r[i])) return Status::error("transform rotation is not finite");
+  const Vec3f &r0 = r.m[0], &r1 = r.m[1], &r2 = r.m[2];
+  const float poison = (t.translation.x + t.translation.y + t.translation.z + r0.x + r0.y + r0.z +
+                        r1.x + r1.y + r1.z + r2.x + r2.y + r2.z + t.scale) *
+                       0.0f;
+  if (poison != 0.0f || !(t.scale > 0)) {
+    if (!std::isfinite(t.scale) || !(t.scale > 0))
+      return Status::errorf("transform scale {} is not finite and positive", t.scale);
+    if (!isFinite(t.translation)) return Status::error("transform translation is not finite");
+    if (!isFinite(r0) || !isFinite(r1) || !isFinite(r2))
+      return Status::error("transform rotation is not finite");
+    // All finite: the sum overflowed (huge translation); the checks below decide.
   }
   // Columns orthonormal (RᵀR = I) and det +1: anything else is shear, non-uniform scale or a
   // reflection, which a ⟨sR∣T⟩ node transform does not represent.
   constexpr float kTol = 1e-3f;
-  Vec3f c0 = r.column(0), c1 = r.column(1), c2 = r.column(2);
-  float err =
-      std::max({std::abs(dot(c0, c0) - 1), std::abs(dot(c1, c1) - 1), std::abs(dot(c2, c2) - 1),
-                std::abs(dot(c0, c1)), std::abs(dot(c0, c2)), std::abs(dot(c1, c2))});
+  const float d00 = r0.x * r0.x + r1.x * r1.x + r2.x * r2.x;
+  const float d11 = r0.y * r0.y + r1.y * r1.y + r2.y * r2.y;
+  const float d22 = r0.z * r0.z + r1.z * r1.z + r2.z * r2.z;
+  const float d01 = r0.x * r0.y + r1.x * r1.y + r2.x * r2.y;
+  const float d02 = r0.x * r0.z + r1.x * r1.z + r2.x * r2.z;
+  const float d12 = r0.y * r0.z + r1.y * r1.z + r2.y * r2.z;
+  const float err = std::max(std::max(std::max(std::abs(d00 - 1), std::abs(d11 - 1)),
+                                      std::max(std::abs(d22 - 1), std::abs(d01))),
+                             std::max(std::abs(d02), std::abs(d12)));
   if (err > kTol)
     return Status::errorf(
         "transform rotation is not orthonormal (error {}): non-uniform scale and shear are not "
         "supported in node transforms",
         err);
-  if (determinant(r) < 0) return Status::error("transform rotation is a reflection (det < 0)");
+  const float det = r0.x * (r1.y * r2.z - r1.z * r2.y) - r0.y * (r1.x * r2.z - r1.z * r2.x) +
+                    r0.z * (r1.x * r2.y - r1.y * r2.x);
+  if (det < 0) return Status::error("transform rotation is a reflection (det < 0)");
   return Status::ok();
 }
 
@@ -163,7 +182,8 @@ struct Scene::Impl {
     Aabb box;
   };
   std::vector<ModelBound> model_bounds{ModelBound{}};
-  std::vector<uint32_t> leaf_list;  // scratch of the geometric pass
+  // Scratch of the geometric pass.
+  std::vector<uint32_t> leaf_list, pending, level, level_start, by_level;
   std::vector<uint8_t> dirty;
   std::vector<EffectiveState> effective;
 
@@ -325,8 +345,56 @@ struct Scene::Impl {
       compose(world[p], local[s], world[s]);
     if (kind[s] == NodeKind::kBillboard) world[s].rotation = world[s].rotation * facing[payload[s]];
   }
+  // Children that are all leaves sit in consecutive slots: independent loads, several
+  // accumulators, no walk by subtree size (the common case under transform nodes).
+  void leafChildrenBounds(uint32_t s, uint32_t end) {
+    const Aabb* b = world_box.data();
+    float x0 = b[s + 1].min.x, y0 = b[s + 1].min.y, z0 = b[s + 1].min.z;
+    float x1 = b[s + 1].max.x, y1 = b[s + 1].max.y, z1 = b[s + 1].max.z;
+    for (uint32_t c = s + 2; c < end; ++c) {
+      x0 = std::min(x0, b[c].min.x);
+      y0 = std::min(y0, b[c].min.y);
+      z0 = std::min(z0, b[c].min.z);
+      x1 = std::max(x1, b[c].max.x);
+      y1 = std::max(y1, b[c].max.y);
+      z1 = std::max(z1, b[c].max.z);
+    }
+    const Aabb box{Vec3f{x0, y0, z0}, Vec3f{x1, y1, z1}};
+    world_box[s] = box;
+    if (box.isEmpty()) {
+      world_sphere[s] = Sphere{};
+      return;
+    }
+    const Vec3f centre = box.center();
+    const Sphere* sp = world_sphere.data();
+    float r0 = 0, r1 = 0;  // two chains so the square roots overlap
+    uint32_t c = s + 1;
+    for (; c + 1 < end; c += 2) {
+      const Sphere &a = sp[c], &b2 = sp[c + 1];
+      const float ax = a.center.x - centre.x, ay = a.center.y - centre.y,
+                  az = a.center.z - centre.z;
+      const float bx = b2.center.x - centre.x, by = b2.center.y - centre.y,
+                  bz = b2.center.z - centre.z;
+      const float ra = std::sqrt(ax * ax + ay * ay + az * az) + a.radius;
+      const float rb = std::sqrt(bx * bx + by * by + bz * bz) + b2.radius;
+      if (a.radius >= 0) r0 = std::max(r0, ra);
+      if (b2.radius >= 0) r1 = std::max(r1, rb);
+    }
+    if (c < end) {
+      const Sphere& a = sp[c];
+      const float ax = a.center.x - centre.x, ay = a.center.y - centre.y,
+                  az = a.center.z - centre.z;
+      if (a.radius >= 0) r0 = std::max(r0, std::sqrt(ax * ax + ay * ay + az * az) + a.radius);
+    }
+    world_sphere[s] = Sphere{centre, std::max(r0, r1)};
+  }
   void interiorBounds(uint32_t s) {
     const uint32_t end = s + subtree_size[s];
+    {
+      uint32_t all_leaves = 1;
+      for (uint32_t c = s + 1; c < end; ++c) all_leaves &= uint32_t(subtree_size[c] == 1);
+      if (all_leaves) return leafChildrenBounds(s, end);
+    }
     Aabb box;
     for (uint32_t c = s + 1; c < end; c += subtree_size[c]) {
       const Aabb& b = world_box[c];
@@ -362,6 +430,82 @@ struct Scene::Impl {
       leaf(s);
   }
 
+  static constexpr size_t kLeafGrain = 2048;  // leaves per parallel chunk
+  static constexpr size_t kNodeGrain = 64;    // interior nodes per parallel chunk
+
+  void updateLeaves(size_t begin, size_t end) {
+    constexpr size_t kAhead = 8;
+    for (size_t i = begin; i < end; ++i) {
+      if (i + kAhead < end) {
+        const uint32_t a = leaf_list[i + kAhead];
+        __builtin_prefetch(&local[a]);
+        __builtin_prefetch(&world[a], 1);
+        __builtin_prefetch(&world_sphere[a], 1);
+        __builtin_prefetch(&world_box[a], 1);
+        __builtin_prefetch(&parent[a]);
+        __builtin_prefetch(&model_bound[a]);
+      }
+      const uint32_t k = leaf_list[i];
+      computeWorld(k);
+      leaf(k);
+    }
+  }
+
+  // The children-first bound pass over the slots flagged kPending in [lo, hi]; clears the flags
+  // and returns how many bounds it recomputed. Every ancestor of a pending slot is pending, so
+  // the pending slots form a tree: its levels (pending ancestors counted) are independent, and
+  // each level, deepest first, is split over threads in fixed chunks — the same result on any
+  // thread count, as every bound is computed from its children alone.
+  uint32_t pendingBounds(uint32_t lo, uint32_t hi) {
+    uint8_t* d = dirty.data();
+    pending.clear();
+    for (uint32_t k = lo; k <= hi; ++k) {
+      if ((k & 7) == 0 && k + 8 <= hi + 1) {
+        uint64_t word;
+        std::memcpy(&word, d + k, 8);
+        if (word == 0) {
+          k += 7;
+          continue;
+        }
+      }
+      if (d[k] & kPending) {
+        d[k] = 0;
+        pending.push_back(k);
+      }
+    }
+    const uint32_t count = uint32_t(pending.size());
+    size_t children = 0;  // work estimate: slots below the pending nodes, at most n
+    if (count > kNodeGrain) children = subtree_size[pending.front()];
+    if (count <= kNodeGrain || children < 4 * kLeafGrain) {
+      for (uint32_t i = count; i-- > 0;) bounds(pending[i]);
+      return count;
+    }
+    // Level of each pending slot (pending order is pre-order, so parents come first).
+    level.resize(id.size());
+    uint32_t deepest = 0;
+    for (uint32_t k : pending) {
+      const uint32_t p = parent[k];
+      level[k] = p == kNoSlot || p < lo ? 0 : level[p] + 1;
+      deepest = std::max(deepest, level[k]);
+    }
+    // Counting sort by level (stable: slot order within a level).
+    level_start.assign(deepest + 2, 0);
+    for (uint32_t k : pending) ++level_start[level[k] + 1];
+    for (uint32_t l = 0; l <= deepest; ++l) level_start[l + 1] += level_start[l];
+    by_level.resize(count);
+    {
+      std::vector<uint32_t> fill(level_start.begin(), level_start.end() - 1);
+      for (uint32_t k : pending) by_level[fill[level[k]]++] = k;
+    }
+    for (uint32_t l = deepest + 1; l-- > 0;) {
+      const uint32_t b = level_start[l], e = level_start[l + 1];
+      parallelFor(e - b, kNodeGrain, [&](size_t i0, size_t i1) {
+        for (size_t i = i0; i < i1; ++i) bounds(by_level[b + i]);
+      });
+    }
+    return count;
+  }
+
   void geometricPass() {
     if (layout_dirty) relayout();
     const uint32_t n = uint32_t(id.size());
@@ -378,13 +522,16 @@ struct Scene::Impl {
     // Forward: transforms down, from each update root over its whole slot range.
     uint32_t s = 0;
     while (s < n) {
-      if ((s & 7) == 0 && s + 8 <= n) {
+      if (s + 8 <= n) {
+        // Jump to the first non-zero flag byte of the next eight (flags use the low 3 bits).
         uint64_t word;
         std::memcpy(&word, d + s, 8);
-        if (word == 0) {
+        const uint64_t nonzero = (word | word >> 1 | word >> 2) & 0x0101010101010101ull;
+        if (nonzero == 0) {
           s += 8;
           continue;
         }
+        s += uint32_t(__builtin_ctzll(nonzero)) / 8;
       }
       const uint8_t f = d[s];
       if ((f & kDirtyTransform) && subtree_size[s] == 1) {
@@ -424,38 +571,17 @@ struct Scene::Impl {
       }
     }
     // The lone dirty leaves, scattered over the arrays: prefetch a few ahead so that the cache
-    // misses overlap (the scattered slots defeat the hardware prefetcher).
+    // misses overlap (the scattered slots defeat the hardware prefetcher). Each leaf writes its
+    // own slots only, so fixed chunks on any number of threads give the same arrays.
     {
       const size_t m = leaf_list.size();
-      constexpr size_t kAhead = 8;
-      for (size_t i = 0; i < m; ++i) {
-        if (i + kAhead < m) {
-          const uint32_t a = leaf_list[i + kAhead];
-          __builtin_prefetch(&local[a]);
-          __builtin_prefetch(&world[a], 1);
-          __builtin_prefetch(&world_sphere[a], 1);
-          __builtin_prefetch(&world_box[a], 1);
-          __builtin_prefetch(&parent[a]);
-          __builtin_prefetch(&model_bound[a]);
-        }
-        const uint32_t k = leaf_list[i];
-        computeWorld(k);
-        leaf(k);
-      }
+      parallelFor(m, kLeafGrain, [&](size_t begin, size_t end) { updateLeaves(begin, end); });
       transforms += uint32_t(m);
       bound_count += uint32_t(m);
       leaf_list.clear();
     }
-    // Backward: bounds up, children before parents, only the pending slots.
-    if (lo <= hi) {
-      for (uint32_t k = hi + 1; k-- > lo;) {
-        if (d[k] & kPending) {
-          bounds(k);
-          ++bound_count;
-          d[k] = 0;
-        }
-      }
-    }
+    // Bounds up, children before parents, only the pending slots.
+    if (lo <= hi) bound_count += pendingBounds(lo, hi);
     stats.update_roots = roots;
     stats.transforms_recomputed = transforms;
     stats.bounds_recomputed = bound_count;
@@ -805,6 +931,33 @@ Status Scene::setLocal(NodeId node, const Transform& t) {
   uint32_t s = im.slot(node);
   im.local[s] = t;
   im.dirty[s] |= kDirtyTransform;
+  return Status::ok();
+}
+
+Status Scene::setLocals(std::span<const NodeId> nodes, std::span<const Transform> locals) {
+  Impl& im = *impl_;
+  if (nodes.size() != locals.size())
+    return Status::errorf("setLocals: {} nodes but {} transforms", nodes.size(), locals.size());
+  const size_t count = nodes.size();
+  for (size_t i = 0; i < count; ++i) {
+    if (!contains(nodes[i]))
+      return Status::errorf("setLocals: entry {}: node {} is not a node of this scene", i,
+                            nodes[i].valid() ? int64_t(nodes[i].value) : int64_t(-1));
+    if (Status st = checkTransform(locals[i]); !st)
+      return st.withContext(fmt::format("setLocals: entry {}", i));
+  }
+  // The checks above brought slot_of[] in; prefetch the per-slot targets a few entries ahead.
+  constexpr size_t kAhead = 8;
+  for (size_t i = 0; i < count; ++i) {
+    if (i + kAhead < count) {
+      const uint32_t a = im.slot(nodes[i + kAhead]);
+      __builtin_prefetch(&im.local[a], 1);
+      __builtin_prefetch(&im.dirty[a], 1);
+    }
+    const uint32_t s = im.slot(nodes[i]);
+    im.local[s] = locals[i];
+    im.dirty[s] |= kDirtyTransform;
+  }
   return Status::ok();
 }
 

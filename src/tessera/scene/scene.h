@@ -321,6 +321,11 @@ class Scene {
   // bounds up to the root are recomputed by the next update()). Errors: invalid id; scale not
   // finite or ≤ 0; rotation not orthonormal with det +1 (tolerance 1e-3); non-finite translation.
   Status setLocal(NodeId node, const Transform& local);
+  // nodes[i] gets locals[i], as setLocal in a loop (a repeated id: the last wins), but every
+  // entry is checked first and on an error nothing changes; the scattered slots are prefetched
+  // so the cache misses overlap (animation systems set thousands of transforms per frame).
+  // Error also when the spans differ in length. O(count).
+  Status setLocals(std::span<const NodeId> nodes, std::span<const Transform> locals);
   // kSwitch only; index < child count, or kNoSlot for none.
   Status setActiveChild(NodeId node, uint32_t child_index);
   // kGeometry only; changes the node's own material (marks the render state for recomputation).

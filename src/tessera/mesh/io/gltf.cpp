@@ -740,6 +740,7 @@ class GltfConverter {
       cycle = fmt::format("{} -> {}", i, cycle);
       return error("the node hierarchy has a cycle ({})", cycle);
     }
+    TESSERA_TRY(readCameras());
     doc_.nodes.resize(n);
     for (size_t k = 0; k < n; ++k) {
       size_t i = order[k];
@@ -749,6 +750,52 @@ class GltfConverter {
       dn.parent = parent[i] >= 0 ? new_index[size_t(parent[i])] : -1;
       TESSERA_TRY(localMatrix(i, dn.local));
       if (gn.mesh >= 0) dn.parts = mesh_parts_[size_t(gn.mesh)];
+      if (gn.camera >= 0) {
+        if (size_t(gn.camera) >= doc_.cameras.size())
+          return error("node {}: camera {} does not exist (the file has {} cameras)", i, gn.camera,
+                       doc_.cameras.size());
+        dn.camera = gn.camera;
+      }
+    }
+    return Status::ok();
+  }
+
+  Status readCameras() {
+    for (size_t i = 0; i < m_.cameras.size(); ++i) {
+      const tinygltf::Camera& gc = m_.cameras[i];
+      DocumentCamera c;
+      c.name = gc.name;
+      auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+      if (gc.type == "orthographic") {
+        const auto& o = gc.orthographic;
+        c.orthographic = true;
+        c.xmag = float(o.xmag);
+        c.ymag = float(o.ymag);
+        c.znear = float(o.znear);
+        c.zfar = float(o.zfar);
+        if (!positive(std::abs(o.xmag)) || !positive(std::abs(o.ymag)))
+          return error("camera {}: orthographic xmag {} and ymag {} must be finite and non-zero", i,
+                       o.xmag, o.ymag);
+        if (!std::isfinite(o.znear) || o.znear < 0 || !positive(o.zfar) || o.zfar <= o.znear)
+          return error("camera {}: orthographic znear {} and zfar {} need 0 <= znear < zfar", i,
+                       o.znear, o.zfar);
+      } else if (gc.type == "perspective") {
+        const auto& p = gc.perspective;
+        c.yfov = float(p.yfov);
+        c.aspect = float(p.aspectRatio);
+        c.znear = float(p.znear);
+        c.zfar = float(p.zfar);
+        if (!positive(p.yfov) || p.yfov >= 3.14159265358979)
+          return error("camera {}: yfov {} is not in (0, pi)", i, p.yfov);
+        if (!std::isfinite(p.aspectRatio) || p.aspectRatio < 0)
+          return error("camera {}: aspectRatio {} is not finite and positive", i, p.aspectRatio);
+        if (!positive(p.znear)) return error("camera {}: znear {} is not positive", i, p.znear);
+        if (!std::isfinite(p.zfar) || (p.zfar != 0 && p.zfar <= p.znear))
+          return error("camera {}: zfar {} is not beyond znear {}", i, p.zfar, p.znear);
+      } else {
+        return error("camera {}: type \"{}\" is neither perspective nor orthographic", i, gc.type);
+      }
+      doc_.cameras.push_back(std::move(c));
     }
     return Status::ok();
   }

@@ -81,14 +81,27 @@ struct DocumentNode {
   int32_t parent = -1;
   Mat4f local = Mat4f::identity();
   std::vector<int32_t> parts;
+  int32_t camera = -1;  // index into MeshDocument::cameras, or -1
+};
+
+// A camera of the file (glTF 2.0 "cameras"), looking down the node's −z with +y up. Values as
+// the file gives them, checked finite and positive: yfov in (0, π), znear > 0, zfar > znear or
+// 0 for an infinite far plane, aspect 0 when the file leaves it to the viewport.
+struct DocumentCamera {
+  std::string name;
+  bool orthographic = false;
+  float yfov = 0, aspect = 0;  // perspective
+  float xmag = 0, ymag = 0;    // orthographic half-extents
+  float znear = 0, zfar = 0;
 };
 
 struct MeshDocument {
   PolygonMesh mesh;
   Format format = Format::kUnknown;
   std::vector<Material> materials;
-  std::vector<MeshPart> parts;        // may be empty (the whole mesh is one part)
-  std::vector<DocumentNode> nodes;    // empty unless the file has a hierarchy
+  std::vector<MeshPart> parts;      // may be empty (the whole mesh is one part)
+  std::vector<DocumentNode> nodes;  // empty unless the file has a hierarchy
+  std::vector<DocumentCamera> cameras;
   uint64_t nonfinite_values = 0;      // NaN/Inf coordinates seen (kept; rejected if strict)
   std::vector<std::string> warnings;  // non-fatal findings, each naming the place
 };
