@@ -7,7 +7,7 @@ pkgs=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtinygltf-dev libtinyobjloader-dev libstb-dev
   libtbb-dev libhwy-dev libfmt-dev
-  libmeshoptimizer-dev libopenscenegraph-dev   # peer benchmarks only
+  libmeshoptimizer-dev libopenscenegraph-dev libosmesa6-dev   # peer benchmarks and tests
   clang libclang-rt-14-dev        # fuzzers (TESSERA_FUZZ)
   clang-format
 )

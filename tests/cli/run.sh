@@ -125,5 +125,10 @@ for k in build_ms update_ms cull_ms visible_leaves; do expect_grep "bench-key-$k
 check bench-no-sub 2 "$bin" bench
 check bench-bad-dirty 2 "$bin" bench scene-graph --dirty 2
 
+# Further checks, one file per command family (tests/cli/checks/*.sh), sharing check/expect_grep.
+for f in "$(dirname "$0")"/checks/*.sh; do
+  [[ -e $f ]] && source "$f"
+done
+
 echo "$passed passed, $failed failed"
 [[ $failed -eq 0 ]]

@@ -1,0 +1,599 @@
+// The triangle pipeline — seed 004 slides 16–21 and 25–26, seed 000 "Back-face culling", seed
+// 002 §1. See pipeline.h for the stages and the determinism argument; the comments here say how
+// each stage does its part.
+#include "tessera/raster/pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "tessera/core/parallel.h"
+#include "tessera/raster/detail/shading.h"
+
+namespace tessera {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+constexpr int64_t kOne = int64_t(1) << kSubpixelBits;  // one pixel in fixed point
+constexpr int64_t kHalf = kOne / 2;
+// Guard band: pixels beyond the viewport on each side that need no clipping. With
+// kMaxImageSide it keeps |fixed-point coordinates| < 2^23, so edge-function values (products of
+// two coordinate differences) stay far below 2^53 and everything fits int64 exactly.
+constexpr float kGuardPixels = 8192;
+
+constexpr size_t kVertexGrain = 4096;
+constexpr size_t kTriangleGrain = 8192;
+
+// Outcodes against the real clip volume (viewport sides, near, far) and the guard band.
+enum : uint16_t {
+  kOutLeft = 1,
+  kOutRight = 2,
+  kOutBottom = 4,
+  kOutTop = 8,
+  kOutNear = 16,  // z_c < 0
+  kOutFar = 32,   // z_c > w
+  kGuardLeft = 64,
+  kGuardRight = 128,
+  kGuardBottom = 256,
+  kGuardTop = 512,
+  kInvalid = 1024,  // a non-finite clip coordinate: the vertex's triangles are dropped
+};
+constexpr uint16_t kOutVolume = 63;
+constexpr uint16_t kNeedsClip =
+    kOutNear | kOutFar | kGuardLeft | kGuardRight | kGuardBottom | kGuardTop;
+
+// A vertex after the vertex stage: clip position, world position and normal (flat and Phong
+// shading), lit colour (Gouraud).
+struct ClipVertex {
+  Vec4f clip;
+  Vec3f world;
+  Vec3f normal;
+  Vec3f color;
+};
+
+// A triangle after set-up, in fixed point with area > 0 (vertices reordered if needed), the
+// per-vertex values the raster stage interpolates already in place.
+struct SetupTri {
+  int32_t x[3], y[3];      // fixed point, kSubpixelBits
+  float z[3];              // z′
+  float inv_w[3];          // 1/w (perspective-correct weights; 1 for orthographic)
+  Vec3f a[3];              // colour (flat, Gouraud) or world normal (Phong)
+  Vec3f p[3];              // world position (Phong)
+  int16_t x0, y0, x1, y1;  // pixel bounding box, inclusive, clamped to the image
+  uint32_t call;
+  bool front;
+  Shading shading;
+};
+
+struct Chunk {
+  std::vector<SetupTri> tris;
+  std::vector<uint32_t> tile_offset;  // tiles + 1
+  std::vector<uint32_t> entries;      // triangle index within `tris`, grouped by tile
+  RasterStats stats;
+};
+
+// Fixed-point snap of a pixel-space float (|v| < 2^15 by the guard band).
+inline int32_t snap(float v) {
+  return int32_t(std::floor(v * float(kOne) + 0.5f));
+}
+
+uint16_t outcode(const Vec4f& c, float gx, float gy) {
+  if (!(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w)))
+    return kInvalid;
+  uint16_t o = 0;
+  if (c.x < -c.w) o |= kOutLeft;
+  if (c.x > c.w) o |= kOutRight;
+  if (c.y < -c.w) o |= kOutBottom;
+  if (c.y > c.w) o |= kOutTop;
+  if (c.z < 0) o |= kOutNear;
+  if (c.z > c.w) o |= kOutFar;
+  if (c.x < -gx * c.w) o |= kGuardLeft;
+  if (c.x > gx * c.w) o |= kGuardRight;
+  if (c.y < -gy * c.w) o |= kGuardBottom;
+  if (c.y > gy * c.w) o |= kGuardTop;
+  return o;
+}
+
+// Signed distance of a clip-space point to clip plane k (≥ 0 inside): near, far, then the four
+// guard-band sides.
+float planeDistance(int k, const Vec4f& c, float gx, float gy) {
+  switch (k) {
+    case 0:
+      return c.z;
+    case 1:
+      return c.w - c.z;
+    case 2:
+      return c.x + gx * c.w;
+    case 3:
+      return gx * c.w - c.x;
+    case 4:
+      return c.y + gy * c.w;
+    default:
+      return gy * c.w - c.y;
+  }
+}
+constexpr uint16_t kPlaneBit[6] = {kOutNear,    kOutFar,      kGuardLeft,
+                                   kGuardRight, kGuardBottom, kGuardTop};
+
+ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
+  auto l3 = [t](const Vec3f& u, const Vec3f& v) {
+    return Vec3f{u.x + (v.x - u.x) * t, u.y + (v.y - u.y) * t, u.z + (v.z - u.z) * t};
+  };
+  ClipVertex r;
+  r.clip = Vec4f{a.clip.x + (b.clip.x - a.clip.x) * t, a.clip.y + (b.clip.y - a.clip.y) * t,
+                 a.clip.z + (b.clip.z - a.clip.z) * t, a.clip.w + (b.clip.w - a.clip.w) * t};
+  r.world = l3(a.world, b.world);
+  r.normal = l3(a.normal, b.normal);
+  r.color = l3(a.color, b.color);
+  return r;
+}
+
+// Sutherland–Hodgman against the planes in `mask` (bits of kPlaneBit); returns the vertex count
+// (0 when nothing is left). `poly` has room for 3 + 6 vertices.
+int clipPolygon(ClipVertex* poly, int n, uint16_t mask, float gx, float gy) {
+  ClipVertex tmp[9];
+  for (int k = 0; k < 6 && n > 0; ++k) {
+    if (!(mask & kPlaneBit[k])) continue;
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      const ClipVertex& a = poly[i];
+      const ClipVertex& b = poly[(i + 1) % n];
+      const float da = planeDistance(k, a.clip, gx, gy);
+      const float db = planeDistance(k, b.clip, gx, gy);
+      if (da >= 0) tmp[m++] = a;
+      if ((da >= 0) != (db >= 0)) tmp[m++] = lerp(a, b, da / (da - db));
+    }
+    n = m;
+    std::copy(tmp, tmp + n, poly);
+  }
+  return n;
+}
+
+}  // namespace
+
+struct Rasterizer::Impl {
+  // Frame constants.
+  int width = 0, height = 0, tiles_x = 0, tiles_y = 0;
+  float gx = 1, gy = 1;  // guard band in clip units (|x_c| ≤ gx w)
+  bool reversed = false;
+  bool front_ccw = true;  // front faces appear counter-clockwise on the image
+  Vec3f eye, view_dir;
+  bool perspective = true;
+  Mat4f view_projection;
+
+  std::span<const DrawCall> calls;
+  std::span<const RasterLight> lights;
+  const RasterOptions* options = nullptr;
+
+  // Per call: first vertex in `vertices`, first global triangle.
+  std::vector<size_t> vertex_base, triangle_base;
+  std::vector<ClipVertex> vertices;
+  std::vector<uint16_t> outcodes;
+  std::vector<Chunk> chunks;
+
+  // Frame buffer.
+  std::vector<float> depth;
+  std::vector<uint8_t> covered;
+
+  ShadeContext shadeContext(const DrawCall& c) const {
+    ShadeContext s;
+    s.material = &c.material;
+    s.lights = lights;
+    s.ambient = options->ambient;
+    s.eye = eye;
+    s.view_dir = view_dir;
+    s.perspective = perspective;
+    return s;
+  }
+
+  // --- 1. vertex stage ---
+  void vertexStage() {
+    const size_t n_calls = calls.size();
+    vertex_base.assign(n_calls + 1, 0);
+    for (size_t c = 0; c < n_calls; ++c)
+      vertex_base[c + 1] = vertex_base[c] + calls[c].mesh->positions.size();
+    vertices.resize(vertex_base[n_calls]);
+    outcodes.resize(vertex_base[n_calls]);
+    for (size_t c = 0; c < n_calls; ++c) {
+      const DrawCall& call = calls[c];
+      const TriangleMesh& m = *call.mesh;
+      const Mat4f mvp = view_projection * call.world.toMatrix();
+      const bool has_normals = m.normals.size() == m.positions.size();
+      const bool gouraud = call.shading == Shading::kGouraud && has_normals;
+      const ShadeContext sc = shadeContext(call);
+      ClipVertex* out = vertices.data() + vertex_base[c];
+      uint16_t* codes = outcodes.data() + vertex_base[c];
+      parallelFor(m.positions.size(), kVertexGrain, [&](size_t b, size_t e) {
+        for (size_t i = b; i < e; ++i) {
+          const Vec3f& p = m.positions[i];
+          ClipVertex& v = out[i];
+          v.clip = mvp * Vec4f(p, 1);
+          v.world = call.world.applyPoint(p);
+          v.normal = has_normals ? call.world.applyNormal(m.normals[i]) : Vec3f{0, 0, 0};
+          v.color = gouraud ? shade(sc, v.world, normalizeOrZero(v.normal)) : Vec3f{0, 0, 0};
+          codes[i] = outcode(v.clip, gx, gy);
+        }
+      });
+    }
+  }
+
+  // --- 2. set-up and binning ---
+  void setupTriangle(Chunk& ch, uint32_t call_index, const ClipVertex* v[3], bool flat_normal) {
+    const DrawCall& call = calls[call_index];
+    SetupTri t;
+    for (int k = 0; k < 3; ++k) {
+      const Vec4f& c = v[k]->clip;
+      const float iw = 1.0f / c.w;
+      const float sx = (c.x * iw + 1.0f) * (0.5f * float(width));
+      const float sy = (1.0f - c.y * iw) * (0.5f * float(height));
+      t.x[k] = snap(sx);
+      t.y[k] = snap(sy);
+      t.z[k] = c.z * iw;
+      t.inv_w[k] = perspective ? iw : 1.0f;
+    }
+    const int64_t area = (int64_t(t.x[1]) - t.x[0]) * (int64_t(t.y[2]) - t.y[0]) -
+                         (int64_t(t.y[1]) - t.y[0]) * (int64_t(t.x[2]) - t.x[0]);
+    if (area == 0) {
+      ++ch.stats.triangles_degenerate;
+      return;
+    }
+    // Image y points down: a counter-clockwise triangle on the image has area < 0 here.
+    const bool ccw = area < 0;
+    t.front = ccw == front_ccw;
+    if ((call.cull == CullMode::kBack && !t.front) || (call.cull == CullMode::kFront && t.front)) {
+      ++ch.stats.triangles_culled;
+      return;
+    }
+    int order[3] = {0, 1, 2};
+    if (area < 0) std::swap(order[1], order[2]);  // make the area positive
+    SetupTri s = t;
+    for (int k = 0; k < 3; ++k) {
+      const int o = order[k];
+      s.x[k] = t.x[o];
+      s.y[k] = t.y[o];
+      s.z[k] = t.z[o];
+      s.inv_w[k] = t.inv_w[o];
+    }
+    const ClipVertex* w[3] = {v[order[0]], v[order[1]], v[order[2]]};
+    s.call = call_index;
+    s.shading = flat_normal ? Shading::kFlat : call.shading;
+    if (s.shading == Shading::kFlat) {
+      const Vec3f n = normalizeOrZero(cross(w[1]->world - w[0]->world, w[2]->world - w[0]->world));
+      const Vec3f centre = (w[0]->world + w[1]->world + w[2]->world) * (1.0f / 3.0f);
+      // The face normal towards the viewer side the triangle shows.
+      const Vec3f c = shade(shadeContext(call), centre, t.front ? n : -n);
+      s.a[0] = s.a[1] = s.a[2] = c;
+    } else {
+      for (int k = 0; k < 3; ++k) {
+        s.a[k] = s.shading == Shading::kGouraud ? w[k]->color : w[k]->normal;
+        s.p[k] = w[k]->world;
+      }
+    }
+    // Pixel bounding box: pixel i is a candidate when its centre i + ½ lies in [min, max].
+    const int64_t xmin = std::min({s.x[0], s.x[1], s.x[2]}),
+                  xmax = std::max({s.x[0], s.x[1], s.x[2]});
+    const int64_t ymin = std::min({s.y[0], s.y[1], s.y[2]}),
+                  ymax = std::max({s.y[0], s.y[1], s.y[2]});
+    auto floorDiv = [](int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
+    auto ceilPix = [&](int64_t v) { return -floorDiv(-(v - kHalf), kOne); };
+    auto floorPix = [&](int64_t v) { return floorDiv(v - kHalf, kOne); };
+    const int64_t px0 = std::max<int64_t>(0, ceilPix(xmin));
+    const int64_t px1 = std::min<int64_t>(width - 1, floorPix(xmax));
+    const int64_t py0 = std::max<int64_t>(0, ceilPix(ymin));
+    const int64_t py1 = std::min<int64_t>(height - 1, floorPix(ymax));
+    if (px0 > px1 || py0 > py1) {
+      ++ch.stats.triangles_degenerate;  // covers no pixel centre
+      return;
+    }
+    s.x0 = int16_t(px0);
+    s.x1 = int16_t(px1);
+    s.y0 = int16_t(py0);
+    s.y1 = int16_t(py1);
+    ++ch.stats.triangles_rasterized;
+    ch.tris.push_back(s);
+  }
+
+  void setupChunk(size_t chunk_index, size_t begin, size_t end) {
+    Chunk& ch = chunks[chunk_index];
+    ch.tris.clear();
+    ch.stats = RasterStats{};
+    size_t c = size_t(std::upper_bound(triangle_base.begin(), triangle_base.end(), begin) -
+                      triangle_base.begin()) -
+               1;
+    for (size_t g = begin; g < end; ++g) {
+      while (g >= triangle_base[c + 1]) ++c;
+      const DrawCall& call = calls[c];
+      const TriangleMesh& m = *call.mesh;
+      const size_t tri = call.first_triangle + (g - triangle_base[c]);
+      const uint32_t i0 = m.indices[3 * tri], i1 = m.indices[3 * tri + 1],
+                     i2 = m.indices[3 * tri + 2];
+      ++ch.stats.triangles_submitted;
+      const size_t nv = m.positions.size();
+      if (i0 >= nv || i1 >= nv || i2 >= nv) {
+        ++ch.stats.triangles_degenerate;  // bad index: skipped, never read
+        continue;
+      }
+      const size_t base = vertex_base[c];
+      const uint16_t o0 = outcodes[base + i0], o1 = outcodes[base + i1], o2 = outcodes[base + i2];
+      if ((o0 & o1 & o2 & kOutVolume) || ((o0 | o1 | o2) & kInvalid)) {
+        ++ch.stats.triangles_rejected;
+        continue;
+      }
+      const bool flat_normal = m.normals.size() != nv;
+      const ClipVertex* v[3] = {&vertices[base + i0], &vertices[base + i1], &vertices[base + i2]};
+      const uint16_t any = (o0 | o1 | o2) & kNeedsClip;
+      if (!any) {
+        setupTriangle(ch, uint32_t(c), v, flat_normal);
+        continue;
+      }
+      ++ch.stats.triangles_clipped;
+      ClipVertex poly[9] = {*v[0], *v[1], *v[2]};
+      const int n = clipPolygon(poly, 3, any, gx, gy);
+      for (int k = 1; k + 1 < n; ++k) {
+        const ClipVertex* f[3] = {&poly[0], &poly[k], &poly[k + 1]};
+        setupTriangle(ch, uint32_t(c), f, flat_normal);
+      }
+    }
+    // Bin: count per tile, then fill (counting sort keeps triangle order within a tile).
+    const size_t tiles = size_t(tiles_x) * tiles_y;
+    ch.tile_offset.assign(tiles + 1, 0);
+    for (const SetupTri& t : ch.tris) {
+      for (int ty = t.y0 / kTileSize; ty <= t.y1 / kTileSize; ++ty)
+        for (int tx = t.x0 / kTileSize; tx <= t.x1 / kTileSize; ++tx)
+          ++ch.tile_offset[size_t(ty) * tiles_x + tx + 1];
+    }
+    for (size_t i = 0; i < tiles; ++i) ch.tile_offset[i + 1] += ch.tile_offset[i];
+    ch.entries.resize(ch.tile_offset[tiles]);
+    std::vector<uint32_t> fill(ch.tile_offset.begin(), ch.tile_offset.end() - 1);
+    for (uint32_t i = 0; i < ch.tris.size(); ++i) {
+      const SetupTri& t = ch.tris[i];
+      for (int ty = t.y0 / kTileSize; ty <= t.y1 / kTileSize; ++ty)
+        for (int tx = t.x0 / kTileSize; tx <= t.x1 / kTileSize; ++tx)
+          ch.entries[fill[size_t(ty) * tiles_x + tx]++] = i;
+    }
+  }
+
+  // --- 3. raster ---
+  struct TileContext {
+    uint8_t* color;  // image base
+    uint64_t shaded = 0;
+  };
+
+  // One triangle over the part of its box inside tile rectangle [tx0, tx1] × [ty0, ty1].
+  void rasterTriangle(const SetupTri& t, int tx0, int ty0, int tx1, int ty1, TileContext& tc,
+                      uint8_t* image) {
+    const DrawCall& call = calls[t.call];
+    // Edge k runs from vertex k+1 to vertex k+2 (opposite vertex k): E_k(p) =
+    // (b.x − a.x)(p.y − a.y) − (b.y − a.y)(p.x − a.x), ≥ 0 inside (area > 0). Top-left rule
+    // (image y down): a pixel centre on an edge is inside when the edge is a left edge (dy < 0)
+    // or a top edge (dy = 0, dx > 0); otherwise the value is biased by −1.
+    int64_t dx[3], dy[3], e0[3], bias[3];
+    const int x0 = std::max<int>(t.x0, tx0), x1 = std::min<int>(t.x1, tx1);
+    const int y0 = std::max<int>(t.y0, ty0), y1 = std::min<int>(t.y1, ty1);
+    if (x0 > x1 || y0 > y1) return;
+    const int64_t px0 = int64_t(x0) * kOne + kHalf, py0 = int64_t(y0) * kOne + kHalf;
+    for (int k = 0; k < 3; ++k) {
+      const int a = (k + 1) % 3, b = (k + 2) % 3;
+      dx[k] = int64_t(t.x[b]) - t.x[a];
+      dy[k] = int64_t(t.y[b]) - t.y[a];
+      const bool top_left = dy[k] < 0 || (dy[k] == 0 && dx[k] > 0);
+      bias[k] = top_left ? 0 : -1;
+      e0[k] = dx[k] * (py0 - t.y[a]) - dy[k] * (px0 - t.x[a]) + bias[k];
+    }
+    const int64_t area = dx[2] * (int64_t(t.y[0]) - t.y[1]) - dy[2] * (int64_t(t.x[0]) - t.x[1]);
+    const float inv_area = 1.0f / float(area);
+    const ShadeContext sc = shadeContext(call);
+    const bool depth_test = call.depth_test;
+    const bool wire = call.wireframe || call.wire_overlay;
+    float inv_len[3] = {0, 0, 0};
+    if (wire)
+      for (int k = 0; k < 3; ++k)
+        inv_len[k] = 1.0f / (float(kOne) *
+                             std::sqrt(float(dx[k]) * float(dx[k]) + float(dy[k]) * float(dy[k])));
+    std::vector<uint16_t>* counts = t.front ? options->front_counts : options->back_counts;
+    const Vec3f wire_color = options->wire_color;
+
+    // Blocks of kBlockSize² pixels aligned to the image grid.
+    const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
+    for (int by = by0; by <= y1; by += kBlockSize) {
+      for (int bx = bx0; bx <= x1; bx += kBlockSize) {
+        const int cx0 = std::max(bx, x0), cx1 = std::min(bx + kBlockSize - 1, x1);
+        const int cy0 = std::max(by, y0), cy1 = std::min(by + kBlockSize - 1, y1);
+        // Edge values at the corner pixel centres of the clipped block: all < 0 on one edge →
+        // reject; all ≥ 0 on every edge → accept without per-pixel tests.
+        bool reject = false, accept = true;
+        int64_t ec[3];
+        for (int k = 0; k < 3 && !reject; ++k) {
+          ec[k] = e0[k] + dx[k] * int64_t(cy0 - y0) * kOne - dy[k] * int64_t(cx0 - x0) * kOne;
+          const int64_t sx = -dy[k] * int64_t(cx1 - cx0) * kOne;
+          const int64_t sy = dx[k] * int64_t(cy1 - cy0) * kOne;
+          const int64_t lo = ec[k] + std::min<int64_t>(0, sx) + std::min<int64_t>(0, sy);
+          const int64_t hi = ec[k] + std::max<int64_t>(0, sx) + std::max<int64_t>(0, sy);
+          if (hi < 0) reject = true;
+          if (lo < 0) accept = false;
+        }
+        if (reject) continue;
+        for (int y = cy0; y <= cy1; ++y) {
+          int64_t e[3];
+          for (int k = 0; k < 3; ++k) e[k] = ec[k] + dx[k] * int64_t(y - cy0) * kOne;
+          for (int x = cx0; x <= cx1; ++x) {
+            if (x > cx0)
+              for (int k = 0; k < 3; ++k) e[k] -= dy[k] * kOne;
+            if (!accept && (e[0] < 0 || e[1] < 0 || e[2] < 0)) continue;
+            const size_t pix = size_t(y) * size_t(width) + size_t(x);
+            if (counts) ++(*counts)[pix];
+            // Barycentrics from the exact (unbiased) edge values.
+            const float l0 = float(e[0] - bias[0]) * inv_area;
+            const float l1 = float(e[1] - bias[1]) * inv_area;
+            const float l2 = float(e[2] - bias[2]) * inv_area;
+            const float z = t.z[0] * l0 + t.z[1] * l1 + t.z[2] * l2;
+            if (depth_test) {
+              const float dz = depth[pix];
+              if (reversed ? !(z > dz) : !(z < dz)) continue;
+            }
+            bool on_wire = false;
+            if (wire) {
+              const float d =
+                  std::min({float(e[0] - bias[0]) * inv_len[0], float(e[1] - bias[1]) * inv_len[1],
+                            float(e[2] - bias[2]) * inv_len[2]});
+              on_wire = d < 0.75f;
+              if (call.wireframe && !on_wire) continue;
+            }
+            depth[pix] = z;
+            covered[pix] = 1;
+            ++tc.shaded;
+            Vec3f rgb;
+            if (on_wire) {
+              rgb = wire_color;
+            } else if (t.shading == Shading::kFlat) {
+              rgb = t.a[0];
+            } else {
+              // Perspective-correct weights.
+              const float w0 = l0 * t.inv_w[0], w1 = l1 * t.inv_w[1], w2 = l2 * t.inv_w[2];
+              const float iw = 1.0f / (w0 + w1 + w2);
+              const float b0 = w0 * iw, b1 = w1 * iw, b2 = w2 * iw;
+              const Vec3f a{t.a[0].x * b0 + t.a[1].x * b1 + t.a[2].x * b2,
+                            t.a[0].y * b0 + t.a[1].y * b1 + t.a[2].y * b2,
+                            t.a[0].z * b0 + t.a[1].z * b1 + t.a[2].z * b2};
+              if (t.shading == Shading::kGouraud) {
+                rgb = a;
+              } else {
+                const Vec3f p{t.p[0].x * b0 + t.p[1].x * b1 + t.p[2].x * b2,
+                              t.p[0].y * b0 + t.p[1].y * b1 + t.p[2].y * b2,
+                              t.p[0].z * b0 + t.p[1].z * b1 + t.p[2].z * b2};
+                Vec3f n = normalizeOrZero(a);
+                if (!t.front) n = -n;
+                rgb = shade(sc, p, n);
+              }
+            }
+            uint8_t* px = image + pix * 4;
+            px[0] = toByte(rgb.x);
+            px[1] = toByte(rgb.y);
+            px[2] = toByte(rgb.z);
+            px[3] = 255;
+          }
+        }
+      }
+    }
+  }
+
+  void rasterTile(size_t tile, uint8_t* image) {
+    const int tx = int(tile % size_t(tiles_x)), ty = int(tile / size_t(tiles_x));
+    const int x0 = tx * kTileSize, y0 = ty * kTileSize;
+    const int x1 = std::min(width, x0 + kTileSize) - 1, y1 = std::min(height, y0 + kTileSize) - 1;
+    TileContext tc{image};
+    for (const Chunk& ch : chunks) {
+      for (uint32_t i = ch.tile_offset[tile]; i < ch.tile_offset[tile + 1]; ++i)
+        rasterTriangle(ch.tris[ch.entries[i]], x0, y0, x1, y1, tc, image);
+    }
+    tile_shaded[tile] = tc.shaded;
+  }
+  std::vector<uint64_t> tile_shaded;
+};
+
+Rasterizer::Rasterizer() : impl_(std::make_unique<Impl>()) {}
+Rasterizer::~Rasterizer() = default;
+
+const std::vector<float>& Rasterizer::depth() const {
+  return impl_->depth;
+}
+
+Status Rasterizer::render(const Camera& camera, std::span<const DrawCall> calls,
+                          std::span<const RasterLight> lights, const RasterOptions& options,
+                          Image& out, RasterStats* stats) {
+  Impl& im = *impl_;
+  const int w = camera.imageWidth(), h = camera.imageHeight();
+  if (w <= 0 || h <= 0 || w > kMaxImageSide || h > kMaxImageSide)
+    return Status::errorf("render: image size {}x{} is outside 1..{} per side", w, h,
+                          kMaxImageSide);
+  for (size_t c = 0; c < calls.size(); ++c) {
+    if (!calls[c].mesh) return Status::errorf("render: draw call {} has no mesh", c);
+    if (calls[c].mesh->indices.size() % 3 != 0)
+      return Status::errorf("render: draw call {}: index count {} is not a multiple of 3", c,
+                            calls[c].mesh->indices.size());
+  }
+  RasterStats st;
+  auto t0 = Clock::now();
+  im.width = w;
+  im.height = h;
+  im.tiles_x = (w + kTileSize - 1) / kTileSize;
+  im.tiles_y = (h + kTileSize - 1) / kTileSize;
+  im.gx = 1 + 2 * kGuardPixels / float(w);
+  im.gy = 1 + 2 * kGuardPixels / float(h);
+  im.reversed = camera.depthRange() == DepthRange::kReversed;
+  im.front_ccw = camera.frontFaceWinding() == ImageWinding::kCounterClockwise;
+  im.eye = camera.eye();
+  im.view_dir = camera.direction();
+  im.perspective = camera.projection() == ProjectionKind::kPerspective;
+  im.view_projection = camera.viewProjectionMatrix();
+  im.calls = calls;
+  im.lights = lights;
+  im.options = &options;
+
+  // Frame buffer clear.
+  const size_t pixels = size_t(w) * size_t(h);
+  im.depth.assign(pixels, im.reversed ? 0.0f : 1.0f);
+  im.covered.assign(pixels, 0);
+  out = Image(w, h, 4);
+  {
+    const uint8_t bg[4] = {toByte(options.background.x), toByte(options.background.y),
+                           toByte(options.background.z), 255};
+    out.fill(bg);
+  }
+  if (options.front_counts) options.front_counts->assign(pixels, 0);
+  if (options.back_counts) options.back_counts->assign(pixels, 0);
+
+  im.vertexStage();
+  st.vertices_transformed = im.vertices.size();
+  st.vertex_ms = msSince(t0);
+
+  auto t1 = Clock::now();
+  im.triangle_base.assign(calls.size() + 1, 0);
+  for (size_t c = 0; c < calls.size(); ++c) {
+    const size_t total = calls[c].mesh->triangleCount();
+    const size_t first = std::min<size_t>(calls[c].first_triangle, total);
+    const size_t count = std::min<size_t>(calls[c].triangle_count, total - first);
+    im.triangle_base[c + 1] = im.triangle_base[c] + count;
+  }
+  const size_t triangles = im.triangle_base.back();
+  const size_t n_chunks = chunkCount(triangles, kTriangleGrain);
+  if (im.chunks.size() < n_chunks) im.chunks.resize(n_chunks);
+  im.chunks.resize(n_chunks);
+  parallelFor(n_chunks, 1, [&](size_t b, size_t e) {
+    for (size_t k = b; k < e; ++k)
+      im.setupChunk(k, k * kTriangleGrain, std::min(triangles, (k + 1) * kTriangleGrain));
+  });
+  for (const Chunk& ch : im.chunks) {
+    st.triangles_submitted += ch.stats.triangles_submitted;
+    st.triangles_rejected += ch.stats.triangles_rejected;
+    st.triangles_clipped += ch.stats.triangles_clipped;
+    st.triangles_culled += ch.stats.triangles_culled;
+    st.triangles_degenerate += ch.stats.triangles_degenerate;
+    st.triangles_rasterized += ch.stats.triangles_rasterized;
+  }
+  st.setup_ms = msSince(t1);
+
+  auto t2 = Clock::now();
+  const size_t tiles = size_t(im.tiles_x) * im.tiles_y;
+  im.tile_shaded.assign(tiles, 0);
+  uint8_t* image = out.pixels.data();
+  parallelFor(tiles, 1, [&](size_t b, size_t e) {
+    for (size_t t = b; t < e; ++t) im.rasterTile(t, image);
+  });
+  for (uint64_t s : im.tile_shaded) st.pixels_shaded += s;
+  st.raster_ms = msSince(t2);
+
+  auto t3 = Clock::now();
+  for (uint8_t c : im.covered) st.pixels_covered += c;
+  st.resolve_ms = msSince(t3);
+  if (stats) *stats = st;
+  return Status::ok();
+}
+
+}  // namespace tessera

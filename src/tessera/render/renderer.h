@@ -1,0 +1,52 @@
+// The renderer — DESIGN.md "How data flows through a frame": Scene::update → frustum culling
+// (visibility) → discrete LOD → sorted draw list (seed 000 "State sorting", seed 002 §4
+// deferred drawing) → raster backend → Image. Seed 002 §1 (camera) and §4 (drawing the scene).
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "tessera/core/error.h"
+#include "tessera/core/image.h"
+#include "tessera/raster/pipeline.h"
+#include "tessera/scene/camera.h"
+#include "tessera/scene/scene.h"
+
+namespace tessera {
+
+struct RenderOptions {
+  // Overrides of the scene's render state for every leaf (unset: the leaf's effective state).
+  std::optional<Shading> shading;
+  std::optional<CullMode> cull;
+  bool wireframe = false;     // edges only
+  bool wire_overlay = false;  // edges over the shaded image
+  RasterOptions raster;       // background, ambient, SIMD switch
+  double time = 0;            // passed to Scene::update (controllers)
+};
+
+struct FrameStats {
+  uint32_t nodes = 0;          // live scene nodes
+  uint32_t nodes_visited = 0;  // by the frustum cull
+  uint32_t nodes_culled = 0;   // subtree roots rejected by the frustum cull
+  uint32_t visible_leaves = 0;
+  uint32_t draw_calls = 0;
+  RasterStats raster;
+  double update_ms = 0, cull_ms = 0, lod_ms = 0, sort_ms = 0, draw_ms = 0, frame_ms = 0;
+};
+
+// One per thread of the caller; keeps its buffers between frames.
+class Renderer {
+ public:
+  // Renders `scene` (updated first) seen by `camera` into `out`. Lights: the effective lights
+  // of each leaf; a scene without light nodes gets a default key light from above-left of the
+  // camera. Errors: an image size over kMaxImageSide.
+  Status render(Scene& scene, const Camera& camera, const RenderOptions& options, Image& out,
+                FrameStats* stats = nullptr);
+
+ private:
+  Rasterizer raster_;
+  std::vector<DrawCall> calls_;
+  std::vector<RasterLight> lights_;
+};
+
+}  // namespace tessera

@@ -1,0 +1,255 @@
+// Tests of the triangle pipeline (src/tessera/raster/pipeline.cpp) — seed 004 slides 16–21.
+// References: the parity of closed surfaces (every ray enters as often as it leaves, a convex
+// one exactly once), a fan whose triangles tile a disc, ray casting through the pixel centres
+// (Camera::pickRay and a double-precision ray/triangle test) for clipping and huge triangles,
+// and the same frame on 1, 2 and 4 threads and with SIMD off.
+#include "tessera/raster/pipeline.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "tessera/core/parallel.h"
+#include "tessera/mesh/generators.h"
+#include "tessera/mesh/triangulate.h"
+
+namespace tessera {
+namespace {
+
+Camera viewOf(Vec3f eye, Vec3f target, int w, int h, float fov_deg = 40) {
+  Camera c = Camera::perspective(fov_deg * std::numbers::pi_v<float> / 180, float(w) / float(h),
+                                 0.1f, 100);
+  c.lookAt(eye, target, {0, 1, 0}, FrameHandedness::kLeftHanded);
+  c.setImageSize(w, h);
+  return c;
+}
+
+struct Counts {
+  std::vector<uint16_t> front, back;
+  Image image;
+  RasterStats stats;
+};
+
+Counts render(const Camera& cam, const TriangleMesh& mesh, CullMode cull = CullMode::kNone,
+              Shading shading = Shading::kGouraud) {
+  Counts c;
+  Rasterizer r;
+  DrawCall call;
+  call.mesh = &mesh;
+  call.cull = cull;
+  call.shading = shading;
+  RasterOptions o;
+  o.front_counts = &c.front;
+  o.back_counts = &c.back;
+  RasterLight light;
+  light.direction = normalize(Vec3f{-1, -2, -1});
+  EXPECT_TRUE(r.render(cam, {&call, 1}, {&light, 1}, o, c.image, &c.stats).isOk());
+  return c;
+}
+
+TriangleMesh tri(const PolygonMesh& m) {
+  return triangulate(m);
+}
+
+// Closed convex meshes: every pixel the silhouette covers gets exactly one front fragment and
+// one back fragment; closed non-convex ones: as many front as back fragments on every pixel.
+TEST(RasterPipeline, ClosedMeshesAreWatertight) {
+  std::vector<std::pair<TriangleMesh, bool>> meshes;  // mesh, convex
+  meshes.emplace_back(*sphere(1, 37, 23), true);
+  meshes.emplace_back(tri(*platonicSolid(3, 5)), true);
+  meshes.emplace_back(tri(*platonicSolid(5, 3)), true);
+  meshes.emplace_back(*geodesicSphere(1, 3), true);
+  meshes.emplace_back(*torus(1, 0.4f, 41, 19), false);
+  const Vec3f eyes[] = {{0.3f, 0.7f, 3.1f}, {2.2f, -1.3f, 1.7f}, {0.01f, 3.3f, 0.02f}};
+  for (size_t mi = 0; mi < meshes.size(); ++mi) {
+    for (const Vec3f& eye : eyes) {
+      Counts c = render(viewOf(eye, {0.05f, -0.02f, 0.03f}, 173, 131), meshes[mi].first);
+      size_t inside = 0;
+      for (size_t p = 0; p < c.front.size(); ++p) {
+        if (meshes[mi].second) {
+          ASSERT_LE(c.front[p], 1) << "mesh " << mi << " pixel " << p;
+          ASSERT_EQ(c.front[p], c.back[p]) << "mesh " << mi << " pixel " << p;
+        } else {
+          ASSERT_EQ(c.front[p], c.back[p]) << "mesh " << mi << " pixel " << p;
+        }
+        inside += c.front[p] > 0;
+      }
+      EXPECT_GT(inside, 1000u) << "mesh " << mi;
+    }
+  }
+}
+
+// 1,000 triangles around one vertex tiling a disc (a closed fan): every pixel centre inside the
+// disc's polygon is written exactly once, none twice.
+TEST(RasterPipeline, FanAroundOneVertexCoversEachPixelOnce) {
+  TriangleMesh fan;
+  const int n = 1000;
+  fan.positions.push_back({0.013f, -0.007f, 0});
+  for (int i = 0; i < n; ++i) {
+    const float a = 2 * std::numbers::pi_v<float> * float(i) / float(n);
+    fan.positions.push_back({std::cos(a), std::sin(a), 0});
+  }
+  for (int i = 0; i < n; ++i) fan.addTriangle(0, uint32_t(1 + i), uint32_t(1 + (i + 1) % n));
+  Counts c = render(viewOf({0, 0, 3.5f}, {0, 0, 0}, 256, 256), fan);
+  size_t covered = 0;
+  for (size_t p = 0; p < c.front.size(); ++p) {
+    const uint32_t total = uint32_t(c.front[p]) + c.back[p];
+    ASSERT_LE(total, 1u) << "pixel " << p;
+    covered += total;
+  }
+  // The disc seen at this distance covers about π r² pixels; all of them are hit once.
+  const Camera cam = viewOf({0, 0, 3.5f}, {0, 0, 0}, 256, 256);
+  const float r = cam.project({1, 0, 0}).x - cam.project({0, 0, 0}).x;
+  EXPECT_NEAR(double(covered), std::numbers::pi * r * r, 0.01 * std::numbers::pi * r * r);
+  // Interior pixels well inside the disc are all covered (no holes at the shared edges).
+  for (int y = 0; y < 256; ++y)
+    for (int x = 0; x < 256; ++x) {
+      const float dx = float(x) + 0.5f - 128, dy = float(y) + 0.5f - 128;
+      if (dx * dx + dy * dy < (r - 2) * (r - 2)) {
+        const size_t p = size_t(y) * 256 + size_t(x);
+        ASSERT_EQ(c.front[p] + c.back[p], 1) << x << "," << y;
+      }
+    }
+}
+
+// Möller–Trumbore in double: the pick ray of a pixel hits the triangle at distance t along the
+// unit direction, with the barycentric margin (distance from an edge) returned too.
+bool rayHits(const Ray& ray, const Vec3f& a, const Vec3f& b, const Vec3f& c, double& t,
+             double& margin) {
+  auto d3 = [](const Vec3f& v) { return std::array<double, 3>{v.x, v.y, v.z}; };
+  auto sub = [](std::array<double, 3> u, std::array<double, 3> v) {
+    return std::array<double, 3>{u[0] - v[0], u[1] - v[1], u[2] - v[2]};
+  };
+  auto crs = [](std::array<double, 3> u, std::array<double, 3> v) {
+    return std::array<double, 3>{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+                                 u[0] * v[1] - u[1] * v[0]};
+  };
+  auto dt = [](std::array<double, 3> u, std::array<double, 3> v) {
+    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+  };
+  auto o = d3(ray.origin), d = d3(ray.direction);
+  auto e1 = sub(d3(b), d3(a)), e2 = sub(d3(c), d3(a));
+  auto p = crs(d, e2);
+  double det = dt(e1, p);
+  if (std::abs(det) < 1e-18) return false;
+  auto s = sub(o, d3(a));
+  double u = dt(s, p) / det;
+  auto q = crs(s, e1);
+  double v = dt(d, q) / det;
+  t = dt(e2, q) / det;
+  margin = std::min({u, v, 1 - u - v});
+  return margin >= 0;
+}
+
+// Random large triangles, many crossing the near plane or passing behind the eye: the covered
+// pixels equal the pixels whose pick ray hits the triangle between near and far, except within
+// a hair of an edge (where both answers are legitimate).
+TEST(RasterPipeline, ClippingMatchesRayCastingThroughPixelCentres) {
+  std::mt19937 rng(404);
+  std::uniform_real_distribution<float> u(-6, 6);
+  const int w = 120, h = 90;
+  const Camera cam = viewOf({0, 0, 0.5f}, {0, 0, -1}, w, h, 60);
+  size_t checked = 0, mismatches = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    TriangleMesh m;
+    for (int k = 0; k < 3; ++k) m.positions.push_back({u(rng), u(rng), u(rng) * 1.5f - 2});
+    m.addTriangle(0, 1, 2);
+    Counts c = render(cam, m);
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        const Ray ray = cam.pickRay(float(x) + 0.5f, float(y) + 0.5f);
+        double t = 0, margin = 0;
+        bool hit = rayHits(ray, m.positions[0], m.positions[1], m.positions[2], t, margin);
+        // Depth of the hit along the view direction within [near, far].
+        const double z = t * double(dot(ray.direction, cam.direction()));
+        const bool in_depth = z >= cam.nearDistance() && z <= cam.farDistance();
+        const size_t p = size_t(y) * w + size_t(x);
+        const bool drawn = c.front[p] + c.back[p] > 0;
+        if (std::abs(margin) < 2e-3 || std::abs(z - cam.nearDistance()) < 1e-3) continue;
+        ++checked;
+        if (drawn != (hit && in_depth)) ++mismatches;
+      }
+  }
+  EXPECT_GT(checked, 100000u);
+  EXPECT_EQ(mismatches, 0u);
+}
+
+// Back faces are culled by the sign of the image-space area: a closed mesh with culling on
+// shows only front fragments, and exactly the pixels it shows with culling off.
+TEST(RasterPipeline, BackFaceCullingKeepsTheSilhouette) {
+  TriangleMesh m = *sphere(1, 29, 17);
+  const Camera cam = viewOf({0.4f, 0.6f, 3}, {0, 0, 0}, 160, 120);
+  Counts off = render(cam, m, CullMode::kNone);
+  Counts on = render(cam, m, CullMode::kBack);
+  for (size_t p = 0; p < on.front.size(); ++p) {
+    ASSERT_EQ(on.back[p], 0);
+    ASSERT_EQ(on.front[p], off.front[p]);
+  }
+  EXPECT_GT(on.stats.triangles_culled, m.triangleCount() / 3);
+  EXPECT_EQ(on.image, off.image);  // the depth test hid the back faces anyway
+}
+
+// The same frame, byte for byte, on 1, 2 and 4 threads and with SIMD off.
+TEST(RasterPipeline, ImagesAreBitIdenticalForAnyThreadCountAndSimdPath) {
+  std::vector<TriangleMesh> meshes{*sphere(1, 64, 32), *torus(1.2f, 0.3f, 96, 32),
+                                   tri(*platonicSolid(3, 4))};
+  std::vector<DrawCall> calls;
+  for (size_t i = 0; i < meshes.size(); ++i) {
+    DrawCall c;
+    c.mesh = &meshes[i];
+    c.world = Transform::fromTranslation({float(i) * 1.5f - 1.5f, 0, 0});
+    c.shading = Shading(i % 3);
+    c.material.specular = {0.5f, 0.5f, 0.5f};
+    c.material.shininess = 32;
+    c.wire_overlay = i == 2;
+    calls.push_back(c);
+  }
+  RasterLight lights[2];
+  lights[0].direction = normalize(Vec3f{-1, -1, -1});
+  lights[1].type = LightType::kPoint;
+  lights[1].position = {2, 3, 4};
+  const Camera cam = viewOf({0.5f, 1.5f, 5}, {0, 0, 0}, 331, 217);
+  Image ref;
+  for (int threads : {1, 2, 4}) {
+    for (bool simd : {true, false}) {
+      ThreadLimit limit(threads);
+      Rasterizer r;
+      RasterOptions o;
+      o.simd = simd;
+      Image img;
+      ASSERT_TRUE(r.render(cam, calls, lights, o, img).isOk());
+      if (ref.pixels.empty())
+        ref = img;
+      else
+        ASSERT_EQ(img, ref) << threads << " threads, simd " << simd;
+    }
+  }
+}
+
+TEST(RasterPipeline, BadInputsGiveErrors) {
+  Rasterizer r;
+  Image img;
+  Camera cam = viewOf({0, 0, 3}, {0, 0, 0}, 20000, 10);
+  EXPECT_FALSE(r.render(cam, {}, {}, {}, img).isOk());
+  cam.setImageSize(16, 16);
+  DrawCall c;  // no mesh
+  EXPECT_FALSE(r.render(cam, {&c, 1}, {}, {}, img).isOk());
+  TriangleMesh bad;
+  bad.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  bad.indices = {0, 1, 7};  // out of range: skipped, never read
+  c.mesh = &bad;
+  RasterStats st;
+  EXPECT_TRUE(r.render(cam, {&c, 1}, {}, {}, img, &st).isOk());
+  EXPECT_EQ(st.triangles_rasterized, 0u);
+  // NaN positions: rejected or degenerate, never drawn, no crash.
+  bad.indices = {0, 1, 2};
+  bad.positions[1] = {std::nanf(""), 0, 0};
+  EXPECT_TRUE(r.render(cam, {&c, 1}, {}, {}, img, &st).isOk());
+  EXPECT_EQ(st.pixels_covered, 0u);
+}
+
+}  // namespace
+}  // namespace tessera
