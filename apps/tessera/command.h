@@ -28,5 +28,6 @@ Action addConvert(CLI::App& app);
 Action addGenerate(CLI::App& app);
 Action addScene(CLI::App& app);
 Action addBench(CLI::App& app);
+Action addRender(CLI::App& app);
 
 }  // namespace tessera::cli

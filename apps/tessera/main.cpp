@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   add(addGenerate);
   add(addScene);
   add(addBench);
+  add(addRender);
 
   try {
     app.parse(argc, argv);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "command.h"
+#include "scene_loader.h"
 #include "tessera/mesh/io/mesh_io.h"
 #include "tessera/mesh/triangulate.h"
 #include "tessera/scene/gltf_import.h"
@@ -31,46 +32,6 @@ struct SceneOptions {
   std::string save;
   bool json = false;
 };
-
-struct Loaded {
-  Scene scene;
-  std::string format;  // "tsc", "json", "gltf", "mesh"
-};
-
-bool endsWith(const std::string& s, std::string_view suffix) {
-  if (s.size() < suffix.size()) return false;
-  return std::equal(suffix.rbegin(), suffix.rend(), s.rbegin(),
-                    [](char a, char b) { return std::tolower(uint8_t(a)) == b; });
-}
-
-Expected<Loaded> loadAny(const std::string& path) {
-  auto bytes = io::readFileBytes(path);
-  if (!bytes) return bytes.status();
-  if (isTscData(*bytes)) {
-    auto s = loadScene(*bytes, path);
-    if (!s) return s.status();
-    return Loaded{std::move(*s), "tsc"};
-  }
-  if (endsWith(path, ".json")) {
-    auto s = loadJsonSceneFile(path);
-    if (!s) return s.status();
-    return Loaded{std::move(*s), "json"};
-  }
-  if (endsWith(path, ".gltf") || endsWith(path, ".glb")) {
-    auto s = importGltfFile(path);
-    if (!s) return s.status();
-    return Loaded{std::move(*s), "gltf"};
-  }
-  auto doc = io::readMesh(path);
-  if (!doc) return doc.status();
-  auto flat = io::flattenDocument(*doc);
-  if (!flat) return flat.status();
-  Loaded l{Scene(), "mesh"};
-  MeshHandle mesh = l.scene.addMesh(triangulate(flat->mesh));
-  auto node = l.scene.addGeometry(l.scene.root(), mesh, {});
-  if (!node) return node.status();
-  return l;
-}
 
 constexpr std::array<const char*, 7> kKindNames = {"group",     "geometry", "switch", "lod",
                                                    "billboard", "light",    "camera"};

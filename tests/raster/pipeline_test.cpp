@@ -29,6 +29,7 @@ Camera viewOf(Vec3f eye, Vec3f target, int w, int h, float fov_deg = 40) {
 
 struct Counts {
   std::vector<uint16_t> front, back;
+  std::vector<float> depth;
   Image image;
   RasterStats stats;
 };
@@ -47,6 +48,7 @@ Counts render(const Camera& cam, const TriangleMesh& mesh, CullMode cull = CullM
   RasterLight light;
   light.direction = normalize(Vec3f{-1, -2, -1});
   EXPECT_TRUE(r.render(cam, {&call, 1}, {&light, 1}, o, c.image, &c.stats).isOk());
+  c.depth = r.depth();
   return c;
 }
 
@@ -152,7 +154,7 @@ TEST(RasterPipeline, ClippingMatchesRayCastingThroughPixelCentres) {
   std::uniform_real_distribution<float> u(-6, 6);
   const int w = 120, h = 90;
   const Camera cam = viewOf({0, 0, 0.5f}, {0, 0, -1}, w, h, 60);
-  size_t checked = 0, mismatches = 0;
+  size_t checked = 0, mismatches = 0, depth_checked = 0;
   for (int trial = 0; trial < 60; ++trial) {
     TriangleMesh m;
     for (int k = 0; k < 3; ++k) m.positions.push_back({u(rng), u(rng), u(rng) * 1.5f - 2});
@@ -171,9 +173,16 @@ TEST(RasterPipeline, ClippingMatchesRayCastingThroughPixelCentres) {
         if (std::abs(margin) < 2e-3 || std::abs(z - cam.nearDistance()) < 1e-3) continue;
         ++checked;
         if (drawn != (hit && in_depth)) ++mismatches;
+        if (drawn && hit && in_depth) {
+          // The z-buffer holds the camera's z′ of the hit point.
+          const float ref = cam.project(ray.at(float(t))).z;
+          ASSERT_NEAR(c.depth[p], ref, 1e-4f + 1e-3f * (1 - ref)) << x << "," << y;
+          ++depth_checked;
+        }
       }
   }
   EXPECT_GT(checked, 100000u);
+  EXPECT_GT(depth_checked, 50000u);
   EXPECT_EQ(mismatches, 0u);
 }
 
@@ -220,7 +229,9 @@ TEST(RasterPipeline, ImagesAreBitIdenticalForAnyThreadCountAndSimdPath) {
       RasterOptions o;
       o.simd = simd;
       Image img;
-      ASSERT_TRUE(r.render(cam, calls, lights, o, img).isOk());
+      RasterStats st;
+      ASSERT_TRUE(r.render(cam, calls, lights, o, img, &st).isOk());
+      ASSERT_GT(st.pixels_shaded, 20000u);
       if (ref.pixels.empty())
         ref = img;
       else

@@ -184,7 +184,7 @@ struct Rasterizer::Impl {
   ShadeContext shadeContext(const DrawCall& c) const {
     ShadeContext s;
     s.material = &c.material;
-    s.lights = lights;
+    s.lights = c.lights.empty() ? lights : c.lights;
     s.ambient = options->ambient;
     s.eye = eye;
     s.view_dir = view_dir;
@@ -386,7 +386,8 @@ struct Rasterizer::Impl {
       bias[k] = top_left ? 0 : -1;
       e0[k] = dx[k] * (py0 - t.y[a]) - dy[k] * (px0 - t.x[a]) + bias[k];
     }
-    const int64_t area = dx[2] * (int64_t(t.y[0]) - t.y[1]) - dy[2] * (int64_t(t.x[0]) - t.x[1]);
+    // E_2 (edge 0 → 1) at vertex 2: twice the area, > 0.
+    const int64_t area = dx[2] * (int64_t(t.y[2]) - t.y[0]) - dy[2] * (int64_t(t.x[2]) - t.x[0]);
     const float inv_area = 1.0f / float(area);
     const ShadeContext sc = shadeContext(call);
     const bool depth_test = call.depth_test;

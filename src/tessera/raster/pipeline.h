@@ -74,6 +74,8 @@ struct DrawCall {
   bool wire_overlay = false;  // edges drawn over the shaded triangles
   uint32_t first_triangle = 0;
   uint32_t triangle_count = UINT32_MAX;  // clamped to the mesh
+  // Lights of this call; empty: the frame's lights (Rasterizer::render's `lights`).
+  std::span<const RasterLight> lights;
 };
 
 struct RasterOptions {

@@ -1,0 +1,254 @@
+// tessera render [INPUT] -o OUT.png — the main job: renders a mesh file (auto-framed, a
+// thumbnail), a glTF, a JSON scene or a .tsc scene with the software rasterizer (no GPU, no
+// display). No INPUT renders the embedded default scene. Seed 002 §1 (camera), §4 (drawing the
+// scene); seed 004 (the rasterizer).
+//
+// Camera: --eye/--target/--up/--fovy when given (near/far from the bounds unless --near/--far),
+// otherwise the scene's bounding sphere framed to fill ~60% of the image height from +Z turned
+// 30° about +y and raised 20° (render/framing.h). --repeat K renders K timed frames after 2
+// warm-up frames (the scene loaded once); --json prints the medians and per-stage times.
+// --turntable N writes N frames orbiting the model, OUT_0000.png … (a progress bar on a tty).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "command.h"
+#include "scene_loader.h"
+#include "tessera/core/image.h"
+#include "tessera/core/parallel.h"
+#include "tessera/core/progress.h"
+#include "tessera/render/default_scene.h"
+#include "tessera/render/framing.h"
+#include "tessera/render/renderer.h"
+
+namespace tessera::cli {
+namespace {
+
+struct RenderCliOptions {
+  std::string input;
+  std::string output;
+  std::string size = "1280x720";
+  std::vector<float> eye, target, up;
+  float fovy = kDefaultFovYDegrees;
+  std::optional<float> near, far;
+  std::string shading = "phong";
+  std::string cull = "back";
+  bool wireframe = false;
+  bool wire_overlay = false;
+  std::vector<int> background{255, 255, 255};
+  int threads = 0;
+  int repeat = 0;
+  int turntable = 0;
+  bool json = false;
+  bool no_simd = false;
+};
+
+std::pair<int, int> parseSize(const std::string& s) {
+  int w = 0, h = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+    throw UsageError{fmt::format("--size: expected WxH (e.g. 1280x720), got \"{}\"", s)};
+  if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide)
+    throw UsageError{fmt::format("--size: {}x{} is outside 1..{} per side", w, h, kMaxImageSide)};
+  return {w, h};
+}
+
+Vec3f vec3(const std::vector<float>& v, const char* name) {
+  if (v.size() != 3) throw UsageError{fmt::format("{}: expected x,y,z", name)};
+  for (float c : v)
+    if (!std::isfinite(c)) throw UsageError{fmt::format("{}: {} is not finite", name, c)};
+  return {v[0], v[1], v[2]};
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0 : n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+std::string framePath(const std::string& out, int frame) {
+  const size_t dot = out.rfind('.');
+  const bool ext = dot != std::string::npos && out.find('/', dot) == std::string::npos;
+  const std::string stem = ext ? out.substr(0, dot) : out;
+  return fmt::format("{}_{:04d}{}", stem, frame, ext ? out.substr(dot) : ".png");
+}
+
+int run(const RenderCliOptions& o) {
+  const auto [width, height] = parseSize(o.size);
+  if (!o.eye.empty() != !o.target.empty()) throw UsageError{"--eye and --target go together"};
+  if (o.near && o.far && !(*o.near < *o.far))
+    throw UsageError{fmt::format("--near {} must be less than --far {}", *o.near, *o.far)};
+
+  // The scene.
+  Scene scene;
+  if (o.input.empty()) {
+    scene = makeDefaultScene();
+  } else {
+    auto loaded = loadAny(o.input, /*add_normals=*/true);
+    if (!loaded) {
+      fmt::print(stderr, "tessera render: {}\n", loaded.error());
+      return kExitBadInput;
+    }
+    scene = std::move(loaded->scene);
+  }
+  scene.update();
+  const Sphere bounds = scene.worldSphere(scene.root());
+
+  // The camera (for frame k of a turntable).
+  auto cameraFor = [&](int frame) -> Expected<Camera> {
+    if (!o.eye.empty()) {
+      const Vec3f up = o.up.empty() ? Vec3f{0, 1, 0} : vec3(o.up, "--up");
+      return cameraFromLookAt(vec3(o.eye, "--eye"), vec3(o.target, "--target"), up, o.fovy, width,
+                              height, o.near, o.far, bounds);
+    }
+    FramingOptions f;
+    f.near = o.near;
+    f.far = o.far;
+    if (o.turntable > 0)
+      return turntableCamera(bounds, frame, o.turntable, width, height, o.fovy, f);
+    if (o.input.empty() && !o.near && !o.far && o.fovy == kDefaultFovYDegrees)
+      return defaultSceneCamera(width, height);
+    return frameBounds(bounds, width, height, o.fovy, f);
+  };
+
+  RenderOptions ro;
+  ro.shading = o.shading == "flat"      ? Shading::kFlat
+               : o.shading == "gouraud" ? Shading::kGouraud
+                                        : Shading::kPhong;
+  ro.cull = o.cull == "none" ? CullMode::kNone : CullMode::kBack;
+  ro.wireframe = o.wireframe;
+  ro.wire_overlay = o.wire_overlay;
+  ro.raster.background = {float(o.background[0]) / 255, float(o.background[1]) / 255,
+                          float(o.background[2]) / 255};
+  ro.raster.simd = !o.no_simd;
+
+  ThreadLimit limit(o.threads);
+  Renderer renderer;
+  Image image;
+  FrameStats stats;
+
+  if (o.turntable > 0) {
+    Progress progress("render turntable", uint64_t(o.turntable));
+    for (int k = 0; k < o.turntable; ++k) {
+      auto cam = cameraFor(k);
+      if (!cam) {
+        fmt::print(stderr, "tessera render: {}\n", cam.error());
+        return kExitBadInput;
+      }
+      if (Status st = renderer.render(scene, *cam, ro, image, &stats); !st) {
+        fmt::print(stderr, "tessera render: {}\n", st.message());
+        return kExitBadInput;
+      }
+      const std::string path = framePath(o.output, k);
+      if (Status st = writePng(path, image); !st) {
+        fmt::print(stderr, "tessera render: {}\n", st.message());
+        return kExitBadInput;
+      }
+      progress.advance();
+    }
+    progress.finish();
+    if (!o.json)
+      fmt::print("wrote {} frames {} … {}\n", o.turntable, framePath(o.output, 0),
+                 framePath(o.output, o.turntable - 1));
+    return kExitOk;
+  }
+
+  auto cam = cameraFor(0);
+  if (!cam) {
+    fmt::print(stderr, "tessera render: {}\n", cam.error());
+    return kExitBadInput;
+  }
+  std::vector<double> times;
+  const int frames = o.repeat > 0 ? o.repeat + 2 : 1;
+  for (int k = 0; k < frames; ++k) {
+    if (Status st = renderer.render(scene, *cam, ro, image, &stats); !st) {
+      fmt::print(stderr, "tessera render: {}\n", st.message());
+      return kExitBadInput;
+    }
+    if (o.repeat == 0 || k >= 2) times.push_back(stats.frame_ms);
+  }
+  if (Status st = writePng(o.output, image); !st) {
+    fmt::print(stderr, "tessera render: {}\n", st.message());
+    return kExitBadInput;
+  }
+  const RasterStats& r = stats.raster;
+  if (o.json) {
+    nlohmann::ordered_json j;
+    j["frame_ms_median"] = median(times);
+    j["frame_ms_min"] = *std::min_element(times.begin(), times.end());
+    j["triangles"] = r.triangles_submitted;
+    j["pixels_covered"] = r.pixels_covered;
+    j["stages"] = {{"update_ms", stats.update_ms}, {"lod_ms", stats.lod_ms},
+                   {"cull_ms", stats.cull_ms},     {"sort_ms", stats.sort_ms},
+                   {"vertex_ms", r.vertex_ms},     {"setup_ms", r.setup_ms},
+                   {"raster_ms", r.raster_ms},     {"resolve_ms", r.resolve_ms}};
+    j["frames"] = times.size();
+    j["width"] = width;
+    j["height"] = height;
+    j["nodes_visited"] = stats.nodes_visited;
+    j["nodes_culled"] = stats.nodes_culled;
+    j["draw_calls"] = stats.draw_calls;
+    j["triangles_rejected"] = r.triangles_rejected;
+    j["triangles_clipped"] = r.triangles_clipped;
+    j["triangles_backface_culled"] = r.triangles_culled;
+    j["triangles_rasterized"] = r.triangles_rasterized;
+    j["pixels_shaded"] = r.pixels_shaded;
+    fmt::print("{}\n", j.dump());
+  } else {
+    fmt::print(
+        "{}: {}x{}, {} triangles ({} culled, {} clipped, {} rasterized), {} pixels "
+        "covered, {:.2f} ms per frame\n",
+        o.output, width, height, r.triangles_submitted, r.triangles_culled, r.triangles_clipped,
+        r.triangles_rasterized, r.pixels_covered, median(times));
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Action addRender(CLI::App& app) {
+  auto o = std::make_shared<RenderCliOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "render", "Render a mesh, glTF, JSON or .tsc scene to PNG (no input: the default scene)");
+  sub->add_option("input", o->input, "Mesh file, .gltf/.glb, .json scene or .tsc scene");
+  sub->add_option("-o,--output", o->output, "Output PNG")->required();
+  sub->add_option("--size", o->size, "Image size WxH")->capture_default_str();
+  sub->add_option("--eye", o->eye, "Eye position x,y,z")->delimiter(',')->expected(3);
+  sub->add_option("--target", o->target, "Point looked at x,y,z")->delimiter(',')->expected(3);
+  sub->add_option("--up", o->up, "Up hint x,y,z (default 0,1,0)")->delimiter(',')->expected(3);
+  sub->add_option("--fovy", o->fovy, "Vertical field of view, degrees")
+      ->check(CLI::Range(0.01f, 179.0f))
+      ->capture_default_str();
+  sub->add_option("--near", o->near, "Near plane distance (default from bounds)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--far", o->far, "Far plane distance (default from bounds)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--shading", o->shading, "flat, gouraud or phong")
+      ->check(CLI::IsMember({"flat", "gouraud", "phong"}))
+      ->capture_default_str();
+  sub->add_option("--cull", o->cull, "Back-face culling: back or none")
+      ->check(CLI::IsMember({"back", "none"}))
+      ->capture_default_str();
+  sub->add_flag("--wireframe", o->wireframe, "Draw triangle edges only");
+  sub->add_flag("--wire-overlay", o->wire_overlay, "Draw triangle edges over the shading");
+  sub->add_option("--background", o->background, "Background r,g,b (0-255)")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(CLI::Range(0, 255));
+  sub->add_option("--threads", o->threads, "Threads (0: all)")->check(CLI::Range(0, 1024));
+  sub->add_option("--repeat", o->repeat, "Render K timed frames after 2 warm-up frames")
+      ->check(CLI::Range(0, 100000));
+  sub->add_option("--turntable", o->turntable, "Write N frames around the model")
+      ->check(CLI::Range(1, 100000));
+  sub->add_flag("--json", o->json, "Print timings and counts as JSON");
+  sub->add_flag("--no-simd", o->no_simd, "Use the scalar raster path (same image)");
+  return [o] { return run(*o); };
+}
+
+}  // namespace tessera::cli
