@@ -187,7 +187,7 @@ int run(const RenderCliOptions& o) {
     j["stages"] = {{"update_ms", stats.update_ms}, {"lod_ms", stats.lod_ms},
                    {"cull_ms", stats.cull_ms},     {"sort_ms", stats.sort_ms},
                    {"vertex_ms", r.vertex_ms},     {"setup_ms", r.setup_ms},
-                   {"raster_ms", r.raster_ms},     {"resolve_ms", r.resolve_ms}};
+                   {"raster_ms", r.raster_ms}};
     j["frames"] = times.size();
     j["width"] = width;
     j["height"] = height;

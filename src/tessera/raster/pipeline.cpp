@@ -4,6 +4,7 @@
 #include "tessera/raster/pipeline.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -55,6 +56,10 @@ struct ClipVertex {
   Vec3f world;
   Vec3f normal;
   Vec3f color;
+  // Screen position (fixed point), z′ and 1/w: set by projectVertex once the vertex is known to
+  // lie inside near/far and the guard band.
+  int32_t fx = 0, fy = 0;
+  float zs = 0, iw = 0;
 };
 
 // A triangle after set-up, in fixed point with area > 0 (vertices reordered if needed), the
@@ -179,7 +184,6 @@ struct Rasterizer::Impl {
 
   // Frame buffer.
   std::vector<float> depth;
-  std::vector<uint8_t> covered;
 
   ShadeContext shadeContext(const DrawCall& c) const {
     ShadeContext s;
@@ -218,48 +222,49 @@ struct Rasterizer::Impl {
           v.normal = has_normals ? call.world.applyNormal(m.normals[i]) : Vec3f{0, 0, 0};
           v.color = gouraud ? shade(sc, v.world, normalizeOrZero(v.normal)) : Vec3f{0, 0, 0};
           codes[i] = outcode(v.clip, gx, gy);
+          if (!(codes[i] & (kNeedsClip | kInvalid))) projectVertex(v);
         }
       });
     }
   }
 
   // --- 2. set-up and binning ---
+  void projectVertex(ClipVertex& v) const {
+    const Vec4f& c = v.clip;
+    const float iw = 1.0f / c.w;
+    v.fx = snap((c.x * iw + 1.0f) * (0.5f * float(width)));
+    v.fy = snap((1.0f - c.y * iw) * (0.5f * float(height)));
+    v.zs = c.z * iw;
+    v.iw = perspective ? iw : 1.0f;
+  }
+
+  // Set-up of one triangle whose vertices are projected.
   void setupTriangle(Chunk& ch, uint32_t call_index, const ClipVertex* v[3], bool flat_normal) {
     const DrawCall& call = calls[call_index];
-    SetupTri t;
-    for (int k = 0; k < 3; ++k) {
-      const Vec4f& c = v[k]->clip;
-      const float iw = 1.0f / c.w;
-      const float sx = (c.x * iw + 1.0f) * (0.5f * float(width));
-      const float sy = (1.0f - c.y * iw) * (0.5f * float(height));
-      t.x[k] = snap(sx);
-      t.y[k] = snap(sy);
-      t.z[k] = c.z * iw;
-      t.inv_w[k] = perspective ? iw : 1.0f;
-    }
-    const int64_t area = (int64_t(t.x[1]) - t.x[0]) * (int64_t(t.y[2]) - t.y[0]) -
-                         (int64_t(t.y[1]) - t.y[0]) * (int64_t(t.x[2]) - t.x[0]);
+    const int64_t area = (int64_t(v[1]->fx) - v[0]->fx) * (int64_t(v[2]->fy) - v[0]->fy) -
+                         (int64_t(v[1]->fy) - v[0]->fy) * (int64_t(v[2]->fx) - v[0]->fx);
     if (area == 0) {
       ++ch.stats.triangles_degenerate;
       return;
     }
     // Image y points down: a counter-clockwise triangle on the image has area < 0 here.
     const bool ccw = area < 0;
-    t.front = ccw == front_ccw;
-    if ((call.cull == CullMode::kBack && !t.front) || (call.cull == CullMode::kFront && t.front)) {
+    const bool front = ccw == front_ccw;
+    if ((call.cull == CullMode::kBack && !front) || (call.cull == CullMode::kFront && front)) {
       ++ch.stats.triangles_culled;
       return;
     }
     int order[3] = {0, 1, 2};
     if (area < 0) std::swap(order[1], order[2]);  // make the area positive
-    SetupTri s = t;
+    SetupTri& s = ch.tris.emplace_back();
     for (int k = 0; k < 3; ++k) {
-      const int o = order[k];
-      s.x[k] = t.x[o];
-      s.y[k] = t.y[o];
-      s.z[k] = t.z[o];
-      s.inv_w[k] = t.inv_w[o];
+      const ClipVertex& o = *v[order[k]];
+      s.x[k] = o.fx;
+      s.y[k] = o.fy;
+      s.z[k] = o.zs;
+      s.inv_w[k] = o.iw;
     }
+    s.front = front;
     const ClipVertex* w[3] = {v[order[0]], v[order[1]], v[order[2]]};
     s.call = call_index;
     s.shading = flat_normal ? Shading::kFlat : call.shading;
@@ -267,7 +272,7 @@ struct Rasterizer::Impl {
       const Vec3f n = normalizeOrZero(cross(w[1]->world - w[0]->world, w[2]->world - w[0]->world));
       const Vec3f centre = (w[0]->world + w[1]->world + w[2]->world) * (1.0f / 3.0f);
       // The face normal towards the viewer side the triangle shows.
-      const Vec3f c = shade(shadeContext(call), centre, t.front ? n : -n);
+      const Vec3f c = shade(shadeContext(call), centre, front ? n : -n);
       s.a[0] = s.a[1] = s.a[2] = c;
     } else {
       for (int k = 0; k < 3; ++k) {
@@ -289,6 +294,7 @@ struct Rasterizer::Impl {
     const int64_t py1 = std::min<int64_t>(height - 1, floorPix(ymax));
     if (px0 > px1 || py0 > py1) {
       ++ch.stats.triangles_degenerate;  // covers no pixel centre
+      ch.tris.pop_back();
       return;
     }
     s.x0 = int16_t(px0);
@@ -296,7 +302,6 @@ struct Rasterizer::Impl {
     s.y0 = int16_t(py0);
     s.y1 = int16_t(py1);
     ++ch.stats.triangles_rasterized;
-    ch.tris.push_back(s);
   }
 
   void setupChunk(size_t chunk_index, size_t begin, size_t end) {
@@ -335,6 +340,7 @@ struct Rasterizer::Impl {
       ++ch.stats.triangles_clipped;
       ClipVertex poly[9] = {*v[0], *v[1], *v[2]};
       const int n = clipPolygon(poly, 3, any, gx, gy);
+      for (int k = 0; k < n; ++k) projectVertex(poly[k]);
       for (int k = 1; k + 1 < n; ++k) {
         const ClipVertex* f[3] = {&poly[0], &poly[k], &poly[k + 1]};
         setupTriangle(ch, uint32_t(c), f, flat_normal);
@@ -362,8 +368,11 @@ struct Rasterizer::Impl {
   // --- 3. raster ---
   struct TileContext {
     uint8_t* color;  // image base
+    int x0, y0;      // tile origin
     uint64_t shaded = 0;
+    std::array<uint64_t, kTileSize> covered{};  // bit x − x0 of row y − y0: pixel written
   };
+  static_assert(kTileSize == 64, "one 64-bit coverage mask per tile row");
 
   // One triangle over the part of its box inside tile rectangle [tx0, tx1] × [ty0, ty1].
   void rasterTriangle(const SetupTri& t, int tx0, int ty0, int tx1, int ty1, TileContext& tc,
@@ -447,7 +456,7 @@ struct Rasterizer::Impl {
               if (call.wireframe && !on_wire) continue;
             }
             depth[pix] = z;
-            covered[pix] = 1;
+            tc.covered[size_t(y - tc.y0)] |= uint64_t(1) << (x - tc.x0);
             ++tc.shaded;
             Vec3f rgb;
             if (on_wire) {
@@ -488,13 +497,36 @@ struct Rasterizer::Impl {
     const int tx = int(tile % size_t(tiles_x)), ty = int(tile / size_t(tiles_x));
     const int x0 = tx * kTileSize, y0 = ty * kTileSize;
     const int x1 = std::min(width, x0 + kTileSize) - 1, y1 = std::min(height, y0 + kTileSize) - 1;
-    TileContext tc{image};
+    // Clear the tile's part of the frame buffers (row copies of a cleared tile row).
+    const size_t row_bytes = size_t(x1 - x0 + 1) * 4;
+    for (int y = y0; y <= y1; ++y) {
+      const size_t row = size_t(y) * size_t(width) + size_t(x0);
+      std::memcpy(depth.data() + row, clear_depth_row.data(), row_bytes);
+      std::memcpy(image + row * 4, clear_color_row.data(), row_bytes);
+    }
+    TileContext tc{image, x0, y0};
+    constexpr uint32_t kAhead = 4;  // binned triangles are scattered: prefetch their records
     for (const Chunk& ch : chunks) {
-      for (uint32_t i = ch.tile_offset[tile]; i < ch.tile_offset[tile + 1]; ++i)
+      const uint32_t end = ch.tile_offset[tile + 1];
+      for (uint32_t i = ch.tile_offset[tile]; i < end; ++i) {
+        if (i + kAhead < end) {
+          const char* p = reinterpret_cast<const char*>(&ch.tris[ch.entries[i + kAhead]]);
+          __builtin_prefetch(p);
+          __builtin_prefetch(p + 64);
+          __builtin_prefetch(p + sizeof(SetupTri) - 1);
+        }
         rasterTriangle(ch.tris[ch.entries[i]], x0, y0, x1, y1, tc, image);
+      }
     }
     tile_shaded[tile] = tc.shaded;
+    uint64_t n = 0;
+    for (uint64_t row : tc.covered) n += uint64_t(__builtin_popcountll(row));
+    tile_covered[tile] = n;
   }
+  std::vector<uint64_t> tile_covered;
+  std::array<uint8_t, 4> clear_color{};
+  std::array<float, kTileSize> clear_depth_row{};
+  std::array<uint32_t, kTileSize> clear_color_row{};
   std::vector<uint64_t> tile_shaded;
 };
 
@@ -537,15 +569,18 @@ Status Rasterizer::render(const Camera& camera, std::span<const DrawCall> calls,
   im.lights = lights;
   im.options = &options;
 
-  // Frame buffer clear.
+  // Frame buffers: sized here (kept across frames of the same size), cleared by each tile's
+  // owner in the raster stage.
   const size_t pixels = size_t(w) * size_t(h);
-  im.depth.assign(pixels, im.reversed ? 0.0f : 1.0f);
-  im.covered.assign(pixels, 0);
-  out = Image(w, h, 4);
+  im.depth.resize(pixels);
+  if (out.width != w || out.height != h || out.channels != 4) out = Image(w, h, 4);
+  im.clear_color = {toByte(options.background.x), toByte(options.background.y),
+                    toByte(options.background.z), 255};
+  im.clear_depth_row.fill(im.reversed ? 0.0f : 1.0f);
   {
-    const uint8_t bg[4] = {toByte(options.background.x), toByte(options.background.y),
-                           toByte(options.background.z), 255};
-    out.fill(bg);
+    uint32_t rgba;
+    std::memcpy(&rgba, im.clear_color.data(), 4);
+    im.clear_color_row.fill(rgba);
   }
   if (options.front_counts) options.front_counts->assign(pixels, 0);
   if (options.back_counts) options.back_counts->assign(pixels, 0);
@@ -583,16 +618,14 @@ Status Rasterizer::render(const Camera& camera, std::span<const DrawCall> calls,
   auto t2 = Clock::now();
   const size_t tiles = size_t(im.tiles_x) * im.tiles_y;
   im.tile_shaded.assign(tiles, 0);
+  im.tile_covered.assign(tiles, 0);
   uint8_t* image = out.pixels.data();
   parallelFor(tiles, 1, [&](size_t b, size_t e) {
     for (size_t t = b; t < e; ++t) im.rasterTile(t, image);
   });
   for (uint64_t s : im.tile_shaded) st.pixels_shaded += s;
+  for (uint64_t c : im.tile_covered) st.pixels_covered += c;
   st.raster_ms = msSince(t2);
-
-  auto t3 = Clock::now();
-  for (uint8_t c : im.covered) st.pixels_covered += c;
-  st.resolve_ms = msSince(t3);
   if (stats) *stats = st;
   return Status::ok();
 }

@@ -99,7 +99,7 @@ struct RasterStats {
   uint64_t pixels_shaded = 0;         // fragments that passed the depth test
   uint64_t pixels_covered = 0;        // image pixels written at least once
   uint64_t vertices_transformed = 0;
-  double vertex_ms = 0, setup_ms = 0, raster_ms = 0, resolve_ms = 0;
+  double vertex_ms = 0, setup_ms = 0, raster_ms = 0;  // raster includes the tile clears
 };
 
 // Renders the draw calls seen by `camera` (its image size is the output size, ≤ kMaxImageSide)
