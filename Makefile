@@ -5,13 +5,12 @@ CMAKE_FLAGS ?=
 
 .PHONY: run test
 
-# deps → configure Release → build → run the main job.
+# deps → configure Release → build → run the main job: render the default scene.
 run:
 	./scripts/deps.sh
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j$(JOBS) --target tessera
-	./$(BUILD)/tessera generate torus --resolution 48 -o $(BUILD)/torus.off
-	./$(BUILD)/tessera info $(BUILD)/torus.off
+	./$(BUILD)/tessera render -o tessera-demo.png --repeat 5
 
 # deps → build → run every test.
 test:

@@ -49,35 +49,33 @@ constexpr uint16_t kOutVolume = 63;
 constexpr uint16_t kNeedsClip =
     kOutNear | kOutFar | kGuardLeft | kGuardRight | kGuardBottom | kGuardTop;
 
-// A vertex after the vertex stage: clip position, world position and normal (flat and Phong
-// shading), lit colour (Gouraud).
+// A vertex for clipping: clip position and the attributes clipping interpolates. Vertices made
+// by clipping are kept in this form (with their projection) in their chunk.
 struct ClipVertex {
   Vec4f clip;
   Vec3f world;
-  Vec3f normal;
-  Vec3f color;
-  // Screen position (fixed point), z′ and 1/w: set by projectVertex once the vertex is known to
-  // lie inside near/far and the guard band.
+  Vec3f attr;  // Gouraud colour or world normal (Phong)
   int32_t fx = 0, fy = 0;
   float zs = 0, iw = 0;
 };
 
-// A triangle after set-up, in fixed point with area > 0 (vertices reordered if needed), the
-// per-vertex values the raster stage interpolates already in place.
+// A triangle after set-up, in fixed point with area > 0 (vertices reordered if needed). Its
+// vertex values stay in the vertex arrays (v[k] indexes them; kChunkVertex marks a vertex made
+// by clipping, held by the triangle's chunk), so the record is small: the raster stage reads
+// triangles scattered over the bins.
 struct SetupTri {
   int32_t x[3], y[3];      // fixed point, kSubpixelBits
-  float z[3];              // z′
-  float inv_w[3];          // 1/w (perspective-correct weights; 1 for orthographic)
-  Vec3f a[3];              // colour (flat, Gouraud) or world normal (Phong)
-  Vec3f p[3];              // world position (Phong)
+  uint32_t v[3];           // vertex indices
   int16_t x0, y0, x1, y1;  // pixel bounding box, inclusive, clamped to the image
   uint32_t call;
   bool front;
   Shading shading;
 };
+constexpr uint32_t kChunkVertex = 0x80000000u;
 
 struct Chunk {
   std::vector<SetupTri> tris;
+  std::vector<ClipVertex> extra;      // vertices made by clipping
   std::vector<uint32_t> tile_offset;  // tiles + 1
   std::vector<uint32_t> entries;      // triangle index within `tris`, grouped by tile
   RasterStats stats;
@@ -134,8 +132,7 @@ ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
   r.clip = Vec4f{a.clip.x + (b.clip.x - a.clip.x) * t, a.clip.y + (b.clip.y - a.clip.y) * t,
                  a.clip.z + (b.clip.z - a.clip.z) * t, a.clip.w + (b.clip.w - a.clip.w) * t};
   r.world = l3(a.world, b.world);
-  r.normal = l3(a.normal, b.normal);
-  r.color = l3(a.color, b.color);
+  r.attr = l3(a.attr, b.attr);
   return r;
 }
 
@@ -162,6 +159,33 @@ int clipPolygon(ClipVertex* poly, int n, uint16_t mask, float gx, float gy) {
 
 }  // namespace
 
+// The values of one vertex the raster stage interpolates: one 32-byte record, so a triangle's
+// three vertices cost three cache lines at most.
+struct alignas(32) RasterVertex {
+  float z = 0, iw = 0;  // z′ and 1/w
+  Vec3f attr;           // Gouraud colour, or world normal
+  Vec3f world;          // world position
+};
+static_assert(sizeof(RasterVertex) == 32);
+
+// Per-vertex results of the vertex stage. The set-up reads only the screen positions and
+// outcodes (10 bytes a vertex, separate arrays), the raster stage the records, clipping the
+// clip positions.
+struct VertexArrays {
+  std::vector<int32_t> fx, fy;  // fixed-point screen position (valid without kNeedsClip)
+  std::vector<uint16_t> code;   // outcode
+  std::vector<RasterVertex> rv;
+  std::vector<Vec4f> clip;
+
+  void resize(size_t n) {
+    fx.resize(n);
+    fy.resize(n);
+    code.resize(n);
+    rv.resize(n);
+    clip.resize(n);
+  }
+};
+
 struct Rasterizer::Impl {
   // Frame constants.
   int width = 0, height = 0, tiles_x = 0, tiles_y = 0;
@@ -176,14 +200,18 @@ struct Rasterizer::Impl {
   std::span<const RasterLight> lights;
   const RasterOptions* options = nullptr;
 
-  // Per call: first vertex in `vertices`, first global triangle.
+  // Per call: first vertex in `verts`, first global triangle, effective shading.
   std::vector<size_t> vertex_base, triangle_base;
-  std::vector<ClipVertex> vertices;
-  std::vector<uint16_t> outcodes;
+  std::vector<Shading> call_shading;
+  VertexArrays verts;
   std::vector<Chunk> chunks;
 
   // Frame buffer.
   std::vector<float> depth;
+  std::vector<uint64_t> tile_shaded, tile_covered;
+  std::array<uint8_t, 4> clear_color{};
+  std::array<float, kTileSize> clear_depth_row{};
+  std::array<uint32_t, kTileSize> clear_color_row{};
 
   ShadeContext shadeContext(const DrawCall& c) const {
     ShadeContext s;
@@ -196,154 +224,161 @@ struct Rasterizer::Impl {
     return s;
   }
 
+  void project(const Vec4f& c, int32_t& fx, int32_t& fy, float& zs, float& iw_out) const {
+    const float iw = 1.0f / c.w;
+    fx = snap((c.x * iw + 1.0f) * (0.5f * float(width)));
+    fy = snap((1.0f - c.y * iw) * (0.5f * float(height)));
+    zs = c.z * iw;
+    iw_out = perspective ? iw : 1.0f;
+  }
+
   // --- 1. vertex stage ---
   void vertexStage() {
     const size_t n_calls = calls.size();
     vertex_base.assign(n_calls + 1, 0);
-    for (size_t c = 0; c < n_calls; ++c)
-      vertex_base[c + 1] = vertex_base[c] + calls[c].mesh->positions.size();
-    vertices.resize(vertex_base[n_calls]);
-    outcodes.resize(vertex_base[n_calls]);
+    call_shading.resize(n_calls);
+    for (size_t c = 0; c < n_calls; ++c) {
+      const TriangleMesh& m = *calls[c].mesh;
+      vertex_base[c + 1] = vertex_base[c] + m.positions.size();
+      // Without vertex normals a mesh is shaded flat (face normals).
+      call_shading[c] = m.normals.size() == m.positions.size() ? calls[c].shading : Shading::kFlat;
+    }
+    verts.resize(vertex_base[n_calls]);
     for (size_t c = 0; c < n_calls; ++c) {
       const DrawCall& call = calls[c];
       const TriangleMesh& m = *call.mesh;
       const Mat4f mvp = view_projection * call.world.toMatrix();
-      const bool has_normals = m.normals.size() == m.positions.size();
-      const bool gouraud = call.shading == Shading::kGouraud && has_normals;
+      const Shading shading = call_shading[c];
       const ShadeContext sc = shadeContext(call);
-      ClipVertex* out = vertices.data() + vertex_base[c];
-      uint16_t* codes = outcodes.data() + vertex_base[c];
+      const size_t base = vertex_base[c];
       parallelFor(m.positions.size(), kVertexGrain, [&](size_t b, size_t e) {
         for (size_t i = b; i < e; ++i) {
           const Vec3f& p = m.positions[i];
-          ClipVertex& v = out[i];
-          v.clip = mvp * Vec4f(p, 1);
-          v.world = call.world.applyPoint(p);
-          v.normal = has_normals ? call.world.applyNormal(m.normals[i]) : Vec3f{0, 0, 0};
-          v.color = gouraud ? shade(sc, v.world, normalizeOrZero(v.normal)) : Vec3f{0, 0, 0};
-          codes[i] = outcode(v.clip, gx, gy);
-          if (!(codes[i] & (kNeedsClip | kInvalid))) projectVertex(v);
+          const size_t g = base + i;
+          const Vec4f clip = mvp * Vec4f(p, 1);
+          const Vec3f world = call.world.applyPoint(p);
+          verts.clip[g] = clip;
+          RasterVertex& r = verts.rv[g];
+          r.world = world;
+          if (shading == Shading::kGouraud)
+            r.attr = shade(sc, world, normalizeOrZero(call.world.applyNormal(m.normals[i])));
+          else if (shading == Shading::kPhong)
+            r.attr = call.world.applyNormal(m.normals[i]);
+          const uint16_t code = outcode(clip, gx, gy);
+          verts.code[g] = code;
+          if (!(code & (kNeedsClip | kInvalid))) project(clip, verts.fx[g], verts.fy[g], r.z, r.iw);
         }
       });
     }
   }
 
   // --- 2. set-up and binning ---
-  void projectVertex(ClipVertex& v) const {
-    const Vec4f& c = v.clip;
-    const float iw = 1.0f / c.w;
-    v.fx = snap((c.x * iw + 1.0f) * (0.5f * float(width)));
-    v.fy = snap((1.0f - c.y * iw) * (0.5f * float(height)));
-    v.zs = c.z * iw;
-    v.iw = perspective ? iw : 1.0f;
-  }
-
-  // Set-up of one triangle whose vertices are projected.
-  void setupTriangle(Chunk& ch, uint32_t call_index, const ClipVertex* v[3], bool flat_normal) {
+  // One triangle with projected vertices (fixed-point x, y) and their indices.
+  void setupTriangle(Chunk& ch, uint32_t call_index, const int32_t x[3], const int32_t y[3],
+                     const uint32_t v[3]) {
     const DrawCall& call = calls[call_index];
-    const int64_t area = (int64_t(v[1]->fx) - v[0]->fx) * (int64_t(v[2]->fy) - v[0]->fy) -
-                         (int64_t(v[1]->fy) - v[0]->fy) * (int64_t(v[2]->fx) - v[0]->fx);
+    const int64_t area = (int64_t(x[1]) - x[0]) * (int64_t(y[2]) - y[0]) -
+                         (int64_t(y[1]) - y[0]) * (int64_t(x[2]) - x[0]);
     if (area == 0) {
       ++ch.stats.triangles_degenerate;
       return;
     }
     // Image y points down: a counter-clockwise triangle on the image has area < 0 here.
-    const bool ccw = area < 0;
-    const bool front = ccw == front_ccw;
+    const bool front = (area < 0) == front_ccw;
     if ((call.cull == CullMode::kBack && !front) || (call.cull == CullMode::kFront && front)) {
       ++ch.stats.triangles_culled;
       return;
     }
-    int order[3] = {0, 1, 2};
-    if (area < 0) std::swap(order[1], order[2]);  // make the area positive
-    SetupTri& s = ch.tris.emplace_back();
-    for (int k = 0; k < 3; ++k) {
-      const ClipVertex& o = *v[order[k]];
-      s.x[k] = o.fx;
-      s.y[k] = o.fy;
-      s.z[k] = o.zs;
-      s.inv_w[k] = o.iw;
-    }
-    s.front = front;
-    const ClipVertex* w[3] = {v[order[0]], v[order[1]], v[order[2]]};
-    s.call = call_index;
-    s.shading = flat_normal ? Shading::kFlat : call.shading;
-    if (s.shading == Shading::kFlat) {
-      const Vec3f n = normalizeOrZero(cross(w[1]->world - w[0]->world, w[2]->world - w[0]->world));
-      const Vec3f centre = (w[0]->world + w[1]->world + w[2]->world) * (1.0f / 3.0f);
-      // The face normal towards the viewer side the triangle shows.
-      const Vec3f c = shade(shadeContext(call), centre, front ? n : -n);
-      s.a[0] = s.a[1] = s.a[2] = c;
-    } else {
-      for (int k = 0; k < 3; ++k) {
-        s.a[k] = s.shading == Shading::kGouraud ? w[k]->color : w[k]->normal;
-        s.p[k] = w[k]->world;
-      }
-    }
     // Pixel bounding box: pixel i is a candidate when its centre i + ½ lies in [min, max].
-    const int64_t xmin = std::min({s.x[0], s.x[1], s.x[2]}),
-                  xmax = std::max({s.x[0], s.x[1], s.x[2]});
-    const int64_t ymin = std::min({s.y[0], s.y[1], s.y[2]}),
-                  ymax = std::max({s.y[0], s.y[1], s.y[2]});
-    auto floorDiv = [](int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
-    auto ceilPix = [&](int64_t v) { return -floorDiv(-(v - kHalf), kOne); };
-    auto floorPix = [&](int64_t v) { return floorDiv(v - kHalf, kOne); };
-    const int64_t px0 = std::max<int64_t>(0, ceilPix(xmin));
-    const int64_t px1 = std::min<int64_t>(width - 1, floorPix(xmax));
-    const int64_t py0 = std::max<int64_t>(0, ceilPix(ymin));
-    const int64_t py1 = std::min<int64_t>(height - 1, floorPix(ymax));
+    const int32_t xmin = std::min({x[0], x[1], x[2]}), xmax = std::max({x[0], x[1], x[2]});
+    const int32_t ymin = std::min({y[0], y[1], y[2]}), ymax = std::max({y[0], y[1], y[2]});
+    // floor((v − ½)/1) in pixels; arithmetic shift is floor division by 2^kSubpixelBits.
+    const int32_t px0 = std::max(0, ((xmin - int32_t(kHalf) - 1) >> kSubpixelBits) + 1);
+    const int32_t px1 = std::min(width - 1, (xmax - int32_t(kHalf)) >> kSubpixelBits);
+    const int32_t py0 = std::max(0, ((ymin - int32_t(kHalf) - 1) >> kSubpixelBits) + 1);
+    const int32_t py1 = std::min(height - 1, (ymax - int32_t(kHalf)) >> kSubpixelBits);
     if (px0 > px1 || py0 > py1) {
       ++ch.stats.triangles_degenerate;  // covers no pixel centre
-      ch.tris.pop_back();
       return;
     }
+    SetupTri& s = ch.tris.emplace_back();
+    const int o1 = area < 0 ? 2 : 1, o2 = area < 0 ? 1 : 2;  // make the area positive
+    s.x[0] = x[0];
+    s.y[0] = y[0];
+    s.v[0] = v[0];
+    s.x[1] = x[o1];
+    s.y[1] = y[o1];
+    s.v[1] = v[o1];
+    s.x[2] = x[o2];
+    s.y[2] = y[o2];
+    s.v[2] = v[o2];
     s.x0 = int16_t(px0);
     s.x1 = int16_t(px1);
     s.y0 = int16_t(py0);
     s.y1 = int16_t(py1);
+    s.call = call_index;
+    s.front = front;
+    s.shading = call_shading[call_index];
     ++ch.stats.triangles_rasterized;
   }
 
   void setupChunk(size_t chunk_index, size_t begin, size_t end) {
     Chunk& ch = chunks[chunk_index];
     ch.tris.clear();
+    ch.extra.clear();
     ch.stats = RasterStats{};
     size_t c = size_t(std::upper_bound(triangle_base.begin(), triangle_base.end(), begin) -
                       triangle_base.begin()) -
                1;
+    const int32_t* fx = verts.fx.data();
+    const int32_t* fy = verts.fy.data();
+    const uint16_t* codes = verts.code.data();
     for (size_t g = begin; g < end; ++g) {
       while (g >= triangle_base[c + 1]) ++c;
       const DrawCall& call = calls[c];
       const TriangleMesh& m = *call.mesh;
       const size_t tri = call.first_triangle + (g - triangle_base[c]);
-      const uint32_t i0 = m.indices[3 * tri], i1 = m.indices[3 * tri + 1],
-                     i2 = m.indices[3 * tri + 2];
+      const uint32_t* idx = m.indices.data() + 3 * tri;
       ++ch.stats.triangles_submitted;
-      const size_t nv = m.positions.size();
-      if (i0 >= nv || i1 >= nv || i2 >= nv) {
+      const uint32_t nv = uint32_t(m.positions.size());
+      if (idx[0] >= nv || idx[1] >= nv || idx[2] >= nv) {
         ++ch.stats.triangles_degenerate;  // bad index: skipped, never read
         continue;
       }
-      const size_t base = vertex_base[c];
-      const uint16_t o0 = outcodes[base + i0], o1 = outcodes[base + i1], o2 = outcodes[base + i2];
+      const uint32_t base = uint32_t(vertex_base[c]);
+      const uint32_t v[3] = {base + idx[0], base + idx[1], base + idx[2]};
+      const uint16_t o0 = codes[v[0]], o1 = codes[v[1]], o2 = codes[v[2]];
       if ((o0 & o1 & o2 & kOutVolume) || ((o0 | o1 | o2) & kInvalid)) {
         ++ch.stats.triangles_rejected;
         continue;
       }
-      const bool flat_normal = m.normals.size() != nv;
-      const ClipVertex* v[3] = {&vertices[base + i0], &vertices[base + i1], &vertices[base + i2]};
       const uint16_t any = (o0 | o1 | o2) & kNeedsClip;
       if (!any) {
-        setupTriangle(ch, uint32_t(c), v, flat_normal);
+        const int32_t x[3] = {fx[v[0]], fx[v[1]], fx[v[2]]};
+        const int32_t y[3] = {fy[v[0]], fy[v[1]], fy[v[2]]};
+        setupTriangle(ch, uint32_t(c), x, y, v);
         continue;
       }
       ++ch.stats.triangles_clipped;
-      ClipVertex poly[9] = {*v[0], *v[1], *v[2]};
+      ClipVertex poly[9];
+      for (int k = 0; k < 3; ++k) {
+        poly[k].clip = verts.clip[v[k]];
+        poly[k].world = verts.rv[v[k]].world;
+        poly[k].attr = verts.rv[v[k]].attr;
+      }
       const int n = clipPolygon(poly, 3, any, gx, gy);
-      for (int k = 0; k < n; ++k) projectVertex(poly[k]);
+      if (n < 3) continue;
+      const uint32_t first = uint32_t(ch.extra.size());
+      for (int k = 0; k < n; ++k) {
+        project(poly[k].clip, poly[k].fx, poly[k].fy, poly[k].zs, poly[k].iw);
+        ch.extra.push_back(poly[k]);
+      }
       for (int k = 1; k + 1 < n; ++k) {
-        const ClipVertex* f[3] = {&poly[0], &poly[k], &poly[k + 1]};
-        setupTriangle(ch, uint32_t(c), f, flat_normal);
+        const uint32_t fv[3] = {kChunkVertex | first, kChunkVertex | (first + uint32_t(k)),
+                                kChunkVertex | (first + uint32_t(k) + 1)};
+        const int32_t x[3] = {poly[0].fx, poly[k].fx, poly[k + 1].fx};
+        const int32_t y[3] = {poly[0].fy, poly[k].fy, poly[k + 1].fy};
+        setupTriangle(ch, uint32_t(c), x, y, fv);
       }
     }
     // Bin: count per tile, then fill (counting sort keeps triangle order within a tile).
@@ -356,36 +391,44 @@ struct Rasterizer::Impl {
     }
     for (size_t i = 0; i < tiles; ++i) ch.tile_offset[i + 1] += ch.tile_offset[i];
     ch.entries.resize(ch.tile_offset[tiles]);
-    std::vector<uint32_t> fill(ch.tile_offset.begin(), ch.tile_offset.end() - 1);
+    fill_scratch.assign(ch.tile_offset.begin(), ch.tile_offset.end() - 1);
     for (uint32_t i = 0; i < ch.tris.size(); ++i) {
       const SetupTri& t = ch.tris[i];
       for (int ty = t.y0 / kTileSize; ty <= t.y1 / kTileSize; ++ty)
         for (int tx = t.x0 / kTileSize; tx <= t.x1 / kTileSize; ++tx)
-          ch.entries[fill[size_t(ty) * tiles_x + tx]++] = i;
+          ch.entries[fill_scratch[size_t(ty) * tiles_x + tx]++] = i;
     }
   }
+  static thread_local std::vector<uint32_t> fill_scratch;
 
   // --- 3. raster ---
   struct TileContext {
-    uint8_t* color;  // image base
-    int x0, y0;      // tile origin
+    int x0, y0;  // tile origin
     uint64_t shaded = 0;
     std::array<uint64_t, kTileSize> covered{};  // bit x − x0 of row y − y0: pixel written
   };
   static_assert(kTileSize == 64, "one 64-bit coverage mask per tile row");
 
+  RasterVertex vertex(const Chunk& ch, uint32_t v) const {
+    if (v & kChunkVertex) {
+      const ClipVertex& c = ch.extra[v & ~kChunkVertex];
+      return {c.zs, c.iw, c.attr, c.world};
+    }
+    return verts.rv[v];
+  }
+
   // One triangle over the part of its box inside tile rectangle [tx0, tx1] × [ty0, ty1].
-  void rasterTriangle(const SetupTri& t, int tx0, int ty0, int tx1, int ty1, TileContext& tc,
-                      uint8_t* image) {
-    const DrawCall& call = calls[t.call];
+  void rasterTriangle(const Chunk& ch, const SetupTri& t, int tx0, int ty0, int tx1, int ty1,
+                      TileContext& tc, uint8_t* image) {
     // Edge k runs from vertex k+1 to vertex k+2 (opposite vertex k): E_k(p) =
     // (b.x − a.x)(p.y − a.y) − (b.y − a.y)(p.x − a.x), ≥ 0 inside (area > 0). Top-left rule
     // (image y down): a pixel centre on an edge is inside when the edge is a left edge (dy < 0)
     // or a top edge (dy = 0, dx > 0); otherwise the value is biased by −1.
-    int64_t dx[3], dy[3], e0[3], bias[3];
     const int x0 = std::max<int>(t.x0, tx0), x1 = std::min<int>(t.x1, tx1);
     const int y0 = std::max<int>(t.y0, ty0), y1 = std::min<int>(t.y1, ty1);
     if (x0 > x1 || y0 > y1) return;
+    const DrawCall& call = calls[t.call];
+    int64_t dx[3], dy[3], e0[3], bias[3];
     const int64_t px0 = int64_t(x0) * kOne + kHalf, py0 = int64_t(y0) * kOne + kHalf;
     for (int k = 0; k < 3; ++k) {
       const int a = (k + 1) % 3, b = (k + 2) % 3;
@@ -398,14 +441,26 @@ struct Rasterizer::Impl {
     // E_2 (edge 0 → 1) at vertex 2: twice the area, > 0.
     const int64_t area = dx[2] * (int64_t(t.y[2]) - t.y[0]) - dy[2] * (int64_t(t.x[2]) - t.x[0]);
     const float inv_area = 1.0f / float(area);
+    const RasterVertex rv[3] = {vertex(ch, t.v[0]), vertex(ch, t.v[1]), vertex(ch, t.v[2])};
     const ShadeContext sc = shadeContext(call);
+    Vec3f flat_color{0, 0, 0};
+    if (t.shading == Shading::kFlat) {
+      const Vec3f n =
+          normalizeOrZero(cross(rv[1].world - rv[0].world, rv[2].world - rv[0].world));
+      const Vec3f centre = (rv[0].world + rv[1].world + rv[2].world) * (1.0f / 3.0f);
+      // The face normal towards the side the triangle shows (the vertex order was made
+      // positive on the image, which flips the winding of back faces... and front faces of
+      // one handedness): orient it towards the eye.
+      const Vec3f to_eye = perspective ? eye - centre : -view_dir;
+      flat_color = shade(sc, centre, dot(n, to_eye) < 0 ? -n : n);
+    }
     const bool depth_test = call.depth_test;
     const bool wire = call.wireframe || call.wire_overlay;
     float inv_len[3] = {0, 0, 0};
     if (wire)
       for (int k = 0; k < 3; ++k)
-        inv_len[k] = 1.0f / (float(kOne) *
-                             std::sqrt(float(dx[k]) * float(dx[k]) + float(dy[k]) * float(dy[k])));
+        inv_len[k] = 1.0f / (float(kOne) * std::sqrt(float(dx[k]) * float(dx[k]) +
+                                                     float(dy[k]) * float(dy[k])));
     std::vector<uint16_t>* counts = t.front ? options->front_counts : options->back_counts;
     const Vec3f wire_color = options->wire_color;
 
@@ -442,16 +497,16 @@ struct Rasterizer::Impl {
             const float l0 = float(e[0] - bias[0]) * inv_area;
             const float l1 = float(e[1] - bias[1]) * inv_area;
             const float l2 = float(e[2] - bias[2]) * inv_area;
-            const float z = t.z[0] * l0 + t.z[1] * l1 + t.z[2] * l2;
+            const float z = rv[0].z * l0 + rv[1].z * l1 + rv[2].z * l2;
             if (depth_test) {
               const float dz = depth[pix];
               if (reversed ? !(z > dz) : !(z < dz)) continue;
             }
             bool on_wire = false;
             if (wire) {
-              const float d =
-                  std::min({float(e[0] - bias[0]) * inv_len[0], float(e[1] - bias[1]) * inv_len[1],
-                            float(e[2] - bias[2]) * inv_len[2]});
+              const float d = std::min({float(e[0] - bias[0]) * inv_len[0],
+                                        float(e[1] - bias[1]) * inv_len[1],
+                                        float(e[2] - bias[2]) * inv_len[2]});
               on_wire = d < 0.75f;
               if (call.wireframe && !on_wire) continue;
             }
@@ -462,21 +517,21 @@ struct Rasterizer::Impl {
             if (on_wire) {
               rgb = wire_color;
             } else if (t.shading == Shading::kFlat) {
-              rgb = t.a[0];
+              rgb = flat_color;
             } else {
               // Perspective-correct weights.
-              const float w0 = l0 * t.inv_w[0], w1 = l1 * t.inv_w[1], w2 = l2 * t.inv_w[2];
+              const float w0 = l0 * rv[0].iw, w1 = l1 * rv[1].iw, w2 = l2 * rv[2].iw;
               const float iw = 1.0f / (w0 + w1 + w2);
               const float b0 = w0 * iw, b1 = w1 * iw, b2 = w2 * iw;
-              const Vec3f a{t.a[0].x * b0 + t.a[1].x * b1 + t.a[2].x * b2,
-                            t.a[0].y * b0 + t.a[1].y * b1 + t.a[2].y * b2,
-                            t.a[0].z * b0 + t.a[1].z * b1 + t.a[2].z * b2};
+              const Vec3f a{rv[0].attr.x * b0 + rv[1].attr.x * b1 + rv[2].attr.x * b2,
+                            rv[0].attr.y * b0 + rv[1].attr.y * b1 + rv[2].attr.y * b2,
+                            rv[0].attr.z * b0 + rv[1].attr.z * b1 + rv[2].attr.z * b2};
               if (t.shading == Shading::kGouraud) {
                 rgb = a;
               } else {
-                const Vec3f p{t.p[0].x * b0 + t.p[1].x * b1 + t.p[2].x * b2,
-                              t.p[0].y * b0 + t.p[1].y * b1 + t.p[2].y * b2,
-                              t.p[0].z * b0 + t.p[1].z * b1 + t.p[2].z * b2};
+                const Vec3f p{rv[0].world.x * b0 + rv[1].world.x * b1 + rv[2].world.x * b2,
+                              rv[0].world.y * b0 + rv[1].world.y * b1 + rv[2].world.y * b2,
+                              rv[0].world.z * b0 + rv[1].world.z * b1 + rv[2].world.z * b2};
                 Vec3f n = normalizeOrZero(a);
                 if (!t.front) n = -n;
                 rgb = shade(sc, p, n);
@@ -504,7 +559,7 @@ struct Rasterizer::Impl {
       std::memcpy(depth.data() + row, clear_depth_row.data(), row_bytes);
       std::memcpy(image + row * 4, clear_color_row.data(), row_bytes);
     }
-    TileContext tc{image, x0, y0};
+    TileContext tc{x0, y0};
     constexpr uint32_t kAhead = 4;  // binned triangles are scattered: prefetch their records
     for (const Chunk& ch : chunks) {
       const uint32_t end = ch.tile_offset[tile + 1];
@@ -512,10 +567,9 @@ struct Rasterizer::Impl {
         if (i + kAhead < end) {
           const char* p = reinterpret_cast<const char*>(&ch.tris[ch.entries[i + kAhead]]);
           __builtin_prefetch(p);
-          __builtin_prefetch(p + 64);
           __builtin_prefetch(p + sizeof(SetupTri) - 1);
         }
-        rasterTriangle(ch.tris[ch.entries[i]], x0, y0, x1, y1, tc, image);
+        rasterTriangle(ch, ch.tris[ch.entries[i]], x0, y0, x1, y1, tc, image);
       }
     }
     tile_shaded[tile] = tc.shaded;
@@ -523,12 +577,9 @@ struct Rasterizer::Impl {
     for (uint64_t row : tc.covered) n += uint64_t(__builtin_popcountll(row));
     tile_covered[tile] = n;
   }
-  std::vector<uint64_t> tile_covered;
-  std::array<uint8_t, 4> clear_color{};
-  std::array<float, kTileSize> clear_depth_row{};
-  std::array<uint32_t, kTileSize> clear_color_row{};
-  std::vector<uint64_t> tile_shaded;
 };
+
+thread_local std::vector<uint32_t> Rasterizer::Impl::fill_scratch;
 
 Rasterizer::Rasterizer() : impl_(std::make_unique<Impl>()) {}
 Rasterizer::~Rasterizer() = default;
@@ -586,7 +637,7 @@ Status Rasterizer::render(const Camera& camera, std::span<const DrawCall> calls,
   if (options.back_counts) options.back_counts->assign(pixels, 0);
 
   im.vertexStage();
-  st.vertices_transformed = im.vertices.size();
+  st.vertices_transformed = im.verts.fx.size();
   st.vertex_ms = msSince(t0);
 
   auto t1 = Clock::now();
