@@ -77,7 +77,7 @@ struct Chunk {
   std::vector<SetupTri> tris;
   std::vector<ClipVertex> extra;      // vertices made by clipping
   std::vector<uint32_t> tile_offset;  // tiles + 1
-  std::vector<uint32_t> entries;      // triangle index within `tris`, grouped by tile
+  std::vector<SetupTri> binned;       // copies of `tris` grouped by tile (submission order)
   RasterStats stats;
 };
 
@@ -86,10 +86,10 @@ inline int32_t snap(float v) {
   return int32_t(std::floor(v * float(kOne) + 0.5f));
 }
 
-uint16_t outcode(const Vec4f& c, float gx, float gy) {
+uint32_t outcode(const Vec4f& c, float gx, float gy) {
   if (!(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w)))
     return kInvalid;
-  uint16_t o = 0;
+  uint32_t o = 0;
   if (c.x < -c.w) o |= kOutLeft;
   if (c.x > c.w) o |= kOutRight;
   if (c.y < -c.w) o |= kOutBottom;
@@ -169,18 +169,18 @@ struct alignas(32) RasterVertex {
 static_assert(sizeof(RasterVertex) == 32);
 
 // Per-vertex results of the vertex stage. The set-up reads only the screen positions and
-// outcodes (10 bytes a vertex, separate arrays), the raster stage the records, clipping the
-// clip positions.
+// outcodes (12 bytes a vertex), the raster stage the records, clipping the clip positions.
+struct ScreenVertex {
+  int32_t fx, fy;  // fixed-point screen position (valid without kNeedsClip)
+  uint32_t code;   // outcode
+};
 struct VertexArrays {
-  std::vector<int32_t> fx, fy;  // fixed-point screen position (valid without kNeedsClip)
-  std::vector<uint16_t> code;   // outcode
+  std::vector<ScreenVertex> screen;
   std::vector<RasterVertex> rv;
   std::vector<Vec4f> clip;
 
   void resize(size_t n) {
-    fx.resize(n);
-    fy.resize(n);
-    code.resize(n);
+    screen.resize(n);
     rv.resize(n);
     clip.resize(n);
   }
@@ -264,9 +264,9 @@ struct Rasterizer::Impl {
             r.attr = shade(sc, world, normalizeOrZero(call.world.applyNormal(m.normals[i])));
           else if (shading == Shading::kPhong)
             r.attr = call.world.applyNormal(m.normals[i]);
-          const uint16_t code = outcode(clip, gx, gy);
-          verts.code[g] = code;
-          if (!(code & (kNeedsClip | kInvalid))) project(clip, verts.fx[g], verts.fy[g], r.z, r.iw);
+          ScreenVertex& sv = verts.screen[g];
+          sv.code = outcode(clip, gx, gy);
+          if (!(sv.code & (kNeedsClip | kInvalid))) project(clip, sv.fx, sv.fy, r.z, r.iw);
         }
       });
     }
@@ -274,8 +274,9 @@ struct Rasterizer::Impl {
 
   // --- 2. set-up and binning ---
   // One triangle with projected vertices (fixed-point x, y) and their indices.
-  void setupTriangle(Chunk& ch, uint32_t call_index, const int32_t x[3], const int32_t y[3],
-                     const uint32_t v[3]) {
+  [[gnu::always_inline]] inline void setupTriangle(Chunk& ch, uint32_t call_index,
+                                                   const int32_t x[3], const int32_t y[3],
+                                                   const uint32_t v[3]) {
     const DrawCall& call = calls[call_index];
     const int64_t area = (int64_t(x[1]) - x[0]) * (int64_t(y[2]) - y[0]) -
                          (int64_t(y[1]) - y[0]) * (int64_t(x[2]) - x[0]);
@@ -330,9 +331,7 @@ struct Rasterizer::Impl {
     size_t c = size_t(std::upper_bound(triangle_base.begin(), triangle_base.end(), begin) -
                       triangle_base.begin()) -
                1;
-    const int32_t* fx = verts.fx.data();
-    const int32_t* fy = verts.fy.data();
-    const uint16_t* codes = verts.code.data();
+    const ScreenVertex* sv = verts.screen.data();
     for (size_t g = begin; g < end; ++g) {
       while (g >= triangle_base[c + 1]) ++c;
       const DrawCall& call = calls[c];
@@ -346,16 +345,24 @@ struct Rasterizer::Impl {
         continue;
       }
       const uint32_t base = uint32_t(vertex_base[c]);
+      // Meshes index their vertices in any order: fetch a few triangles ahead.
+      constexpr size_t kAhead = 8;
+      if (tri + kAhead < m.indices.size() / 3) {
+        const uint32_t* ahead = idx + 3 * kAhead;
+        for (int k = 0; k < 3; ++k)
+          if (ahead[k] < nv) __builtin_prefetch(&sv[base + ahead[k]]);
+      }
       const uint32_t v[3] = {base + idx[0], base + idx[1], base + idx[2]};
-      const uint16_t o0 = codes[v[0]], o1 = codes[v[1]], o2 = codes[v[2]];
+      const ScreenVertex &s0 = sv[v[0]], &s1 = sv[v[1]], &s2 = sv[v[2]];
+      const uint32_t o0 = s0.code, o1 = s1.code, o2 = s2.code;
       if ((o0 & o1 & o2 & kOutVolume) || ((o0 | o1 | o2) & kInvalid)) {
         ++ch.stats.triangles_rejected;
         continue;
       }
-      const uint16_t any = (o0 | o1 | o2) & kNeedsClip;
+      const uint16_t any = uint16_t((o0 | o1 | o2) & kNeedsClip);
       if (!any) {
-        const int32_t x[3] = {fx[v[0]], fx[v[1]], fx[v[2]]};
-        const int32_t y[3] = {fy[v[0]], fy[v[1]], fy[v[2]]};
+        const int32_t x[3] = {s0.fx, s1.fx, s2.fx};
+        const int32_t y[3] = {s0.fy, s1.fy, s2.fy};
         setupTriangle(ch, uint32_t(c), x, y, v);
         continue;
       }
@@ -390,13 +397,14 @@ struct Rasterizer::Impl {
           ++ch.tile_offset[size_t(ty) * tiles_x + tx + 1];
     }
     for (size_t i = 0; i < tiles; ++i) ch.tile_offset[i + 1] += ch.tile_offset[i];
-    ch.entries.resize(ch.tile_offset[tiles]);
+    // The records themselves are copied into tile order (most triangles touch one tile), so
+    // the raster stage reads each tile's triangles sequentially.
+    ch.binned.resize(ch.tile_offset[tiles]);
     fill_scratch.assign(ch.tile_offset.begin(), ch.tile_offset.end() - 1);
-    for (uint32_t i = 0; i < ch.tris.size(); ++i) {
-      const SetupTri& t = ch.tris[i];
+    for (const SetupTri& t : ch.tris) {
       for (int ty = t.y0 / kTileSize; ty <= t.y1 / kTileSize; ++ty)
         for (int tx = t.x0 / kTileSize; tx <= t.x1 / kTileSize; ++tx)
-          ch.entries[fill_scratch[size_t(ty) * tiles_x + tx]++] = i;
+          ch.binned[fill_scratch[size_t(ty) * tiles_x + tx]++] = t;
     }
   }
   static thread_local std::vector<uint32_t> fill_scratch;
@@ -445,8 +453,7 @@ struct Rasterizer::Impl {
     const ShadeContext sc = shadeContext(call);
     Vec3f flat_color{0, 0, 0};
     if (t.shading == Shading::kFlat) {
-      const Vec3f n =
-          normalizeOrZero(cross(rv[1].world - rv[0].world, rv[2].world - rv[0].world));
+      const Vec3f n = normalizeOrZero(cross(rv[1].world - rv[0].world, rv[2].world - rv[0].world));
       const Vec3f centre = (rv[0].world + rv[1].world + rv[2].world) * (1.0f / 3.0f);
       // The face normal towards the side the triangle shows (the vertex order was made
       // positive on the image, which flips the winding of back faces... and front faces of
@@ -459,8 +466,8 @@ struct Rasterizer::Impl {
     float inv_len[3] = {0, 0, 0};
     if (wire)
       for (int k = 0; k < 3; ++k)
-        inv_len[k] = 1.0f / (float(kOne) * std::sqrt(float(dx[k]) * float(dx[k]) +
-                                                     float(dy[k]) * float(dy[k])));
+        inv_len[k] = 1.0f / (float(kOne) *
+                             std::sqrt(float(dx[k]) * float(dx[k]) + float(dy[k]) * float(dy[k])));
     std::vector<uint16_t>* counts = t.front ? options->front_counts : options->back_counts;
     const Vec3f wire_color = options->wire_color;
 
@@ -504,9 +511,9 @@ struct Rasterizer::Impl {
             }
             bool on_wire = false;
             if (wire) {
-              const float d = std::min({float(e[0] - bias[0]) * inv_len[0],
-                                        float(e[1] - bias[1]) * inv_len[1],
-                                        float(e[2] - bias[2]) * inv_len[2]});
+              const float d =
+                  std::min({float(e[0] - bias[0]) * inv_len[0], float(e[1] - bias[1]) * inv_len[1],
+                            float(e[2] - bias[2]) * inv_len[2]});
               on_wire = d < 0.75f;
               if (call.wireframe && !on_wire) continue;
             }
@@ -560,16 +567,16 @@ struct Rasterizer::Impl {
       std::memcpy(image + row * 4, clear_color_row.data(), row_bytes);
     }
     TileContext tc{x0, y0};
-    constexpr uint32_t kAhead = 4;  // binned triangles are scattered: prefetch their records
+    constexpr uint32_t kAhead = 4;
     for (const Chunk& ch : chunks) {
       const uint32_t end = ch.tile_offset[tile + 1];
       for (uint32_t i = ch.tile_offset[tile]; i < end; ++i) {
-        if (i + kAhead < end) {
-          const char* p = reinterpret_cast<const char*>(&ch.tris[ch.entries[i + kAhead]]);
-          __builtin_prefetch(p);
-          __builtin_prefetch(p + sizeof(SetupTri) - 1);
+        if (i + kAhead < end) {  // the vertex records are scattered: fetch them early
+          const SetupTri& a = ch.binned[i + kAhead];
+          for (uint32_t v : a.v)
+            if (!(v & kChunkVertex)) __builtin_prefetch(&verts.rv[v]);
         }
-        rasterTriangle(ch, ch.tris[ch.entries[i]], x0, y0, x1, y1, tc, image);
+        rasterTriangle(ch, ch.binned[i], x0, y0, x1, y1, tc, image);
       }
     }
     tile_shaded[tile] = tc.shaded;
@@ -637,7 +644,7 @@ Status Rasterizer::render(const Camera& camera, std::span<const DrawCall> calls,
   if (options.back_counts) options.back_counts->assign(pixels, 0);
 
   im.vertexStage();
-  st.vertices_transformed = im.verts.fx.size();
+  st.vertices_transformed = im.verts.screen.size();
   st.vertex_ms = msSince(t0);
 
   auto t1 = Clock::now();
