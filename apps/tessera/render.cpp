@@ -110,10 +110,11 @@ int run(const RenderCliOptions& o) {
     FramingOptions f;
     f.near = o.near;
     f.far = o.far;
+    // The default scene has its own fitted view (its ground plane would dominate the bounds).
+    if (o.input.empty() && !o.near && !o.far && o.fovy == kDefaultFovYDegrees)
+      return defaultSceneCamera(width, height, frame, std::max(1, o.turntable));
     if (o.turntable > 0)
       return turntableCamera(bounds, frame, o.turntable, width, height, o.fovy, f);
-    if (o.input.empty() && !o.near && !o.far && o.fovy == kDefaultFovYDegrees)
-      return defaultSceneCamera(width, height);
     return frameBounds(bounds, width, height, o.fovy, f);
   };
 

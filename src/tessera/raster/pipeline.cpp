@@ -302,8 +302,24 @@ struct Rasterizer::Impl {
       ++ch.stats.triangles_degenerate;  // covers no pixel centre
       return;
     }
-    SetupTri& s = ch.tris.emplace_back();
     const int o1 = area < 0 ? 2 : 1, o2 = area < 0 ? 1 : 2;  // make the area positive
+    if (px0 == px1 && py0 == py1) {
+      // One candidate pixel (most triangles of dense meshes): test its centre now, with the
+      // raster stage's edge functions and top-left rule, so misses are never binned.
+      const int64_t cx = int64_t(px0) * kOne + kHalf, cy = int64_t(py0) * kOne + kHalf;
+      const int32_t vx[3] = {x[0], x[o1], x[o2]}, vy[3] = {y[0], y[o1], y[o2]};
+      for (int k = 0; k < 3; ++k) {
+        const int a = (k + 1) % 3, b = (k + 2) % 3;
+        const int64_t ex = int64_t(vx[b]) - vx[a], ey = int64_t(vy[b]) - vy[a];
+        const int64_t e = ex * (cy - vy[a]) - ey * (cx - vx[a]);
+        const bool top_left = ey < 0 || (ey == 0 && ex > 0);
+        if (e < 0 || (e == 0 && !top_left)) {
+          ++ch.stats.triangles_degenerate;  // covers no pixel centre
+          return;
+        }
+      }
+    }
+    SetupTri& s = ch.tris.emplace_back();
     s.x[0] = x[0];
     s.y[0] = y[0];
     s.v[0] = v[0];
