@@ -11,6 +11,7 @@
 
 #include "tessera/core/parallel.h"
 #include "tessera/raster/detail/shading.h"
+#include "tessera/raster/detail/vertex_kernel.h"
 
 namespace tessera {
 
@@ -31,23 +32,15 @@ constexpr float kGuardPixels = 8192;
 constexpr size_t kVertexGrain = 4096;
 constexpr size_t kTriangleGrain = 8192;
 
-// Outcodes against the real clip volume (viewport sides, near, far) and the guard band.
-enum : uint16_t {
-  kOutLeft = 1,
-  kOutRight = 2,
-  kOutBottom = 4,
-  kOutTop = 8,
-  kOutNear = 16,  // z_c < 0
-  kOutFar = 32,   // z_c > w
-  kGuardLeft = 64,
-  kGuardRight = 128,
-  kGuardBottom = 256,
-  kGuardTop = 512,
-  kInvalid = 1024,  // a non-finite clip coordinate: the vertex's triangles are dropped
-};
-constexpr uint16_t kOutVolume = 63;
-constexpr uint16_t kNeedsClip =
-    kOutNear | kOutFar | kGuardLeft | kGuardRight | kGuardBottom | kGuardTop;
+using detail::kGuardBottom;
+using detail::kGuardLeft;
+using detail::kGuardRight;
+using detail::kGuardTop;
+using detail::kInvalid;
+using detail::kNeedsClip;
+using detail::kOutFar;
+using detail::kOutNear;
+using detail::kOutVolume;
 
 // A vertex for clipping: clip position and the attributes clipping interpolates. Vertices made
 // by clipping are kept in this form (with their projection) in their chunk.
@@ -84,23 +77,6 @@ struct Chunk {
 // Fixed-point snap of a pixel-space float (|v| < 2^15 by the guard band).
 inline int32_t snap(float v) {
   return int32_t(std::floor(v * float(kOne) + 0.5f));
-}
-
-uint32_t outcode(const Vec4f& c, float gx, float gy) {
-  if (!(std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z) && std::isfinite(c.w)))
-    return kInvalid;
-  uint32_t o = 0;
-  if (c.x < -c.w) o |= kOutLeft;
-  if (c.x > c.w) o |= kOutRight;
-  if (c.y < -c.w) o |= kOutBottom;
-  if (c.y > c.w) o |= kOutTop;
-  if (c.z < 0) o |= kOutNear;
-  if (c.z > c.w) o |= kOutFar;
-  if (c.x < -gx * c.w) o |= kGuardLeft;
-  if (c.x > gx * c.w) o |= kGuardRight;
-  if (c.y < -gy * c.w) o |= kGuardBottom;
-  if (c.y > gy * c.w) o |= kGuardTop;
-  return o;
 }
 
 // Signed distance of a clip-space point to clip plane k (≥ 0 inside): near, far, then the four
@@ -248,29 +224,65 @@ struct Rasterizer::Impl {
       const DrawCall& call = calls[c];
       const TriangleMesh& m = *call.mesh;
       const Mat4f mvp = view_projection * call.world.toMatrix();
+      detail::VertexKernelParams kp;
+      for (int r = 0; r < 4; ++r)
+        for (int k = 0; k < 4; ++k) kp.mvp[4 * r + k] = mvp[r][k];
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) kp.rot[3 * r + k] = call.world.rotation[r][k];
+      kp.scale = call.world.scale;
+      kp.trans[0] = call.world.translation.x;
+      kp.trans[1] = call.world.translation.y;
+      kp.trans[2] = call.world.translation.z;
+      kp.gx = gx;
+      kp.gy = gy;
+      kp.half_w = 0.5f * float(width);
+      kp.half_h = 0.5f * float(height);
+      kp.perspective = perspective;
       const Shading shading = call_shading[c];
       const ShadeContext sc = shadeContext(call);
       const size_t base = vertex_base[c];
+      const float* positions = &m.positions.data()->x;
       parallelFor(m.positions.size(), kVertexGrain, [&](size_t b, size_t e) {
+        KernelScratch& ks = kernel_scratch;
+        ks.resize(e - b);
+        detail::vertexKernel(kp, positions + 3 * b, e - b, ks.out(), options->simd);
         for (size_t i = b; i < e; ++i) {
-          const Vec3f& p = m.positions[i];
-          const size_t g = base + i;
-          const Vec4f clip = mvp * Vec4f(p, 1);
-          const Vec3f world = call.world.applyPoint(p);
-          verts.clip[g] = clip;
+          const size_t j = i - b, g = base + i;
+          verts.clip[g] = Vec4f{ks.f[0][j], ks.f[1][j], ks.f[2][j], ks.f[3][j]};
           RasterVertex& r = verts.rv[g];
-          r.world = world;
+          r.world = Vec3f{ks.f[4][j], ks.f[5][j], ks.f[6][j]};
+          r.z = ks.f[7][j];
+          r.iw = ks.f[8][j];
+          ScreenVertex& sv = verts.screen[g];
+          sv.fx = ks.fx[j];
+          sv.fy = ks.fy[j];
+          sv.code = ks.code[j];
           if (shading == Shading::kGouraud)
-            r.attr = shade(sc, world, normalizeOrZero(call.world.applyNormal(m.normals[i])));
+            r.attr = shade(sc, r.world, normalizeOrZero(call.world.applyNormal(m.normals[i])));
           else if (shading == Shading::kPhong)
             r.attr = call.world.applyNormal(m.normals[i]);
-          ScreenVertex& sv = verts.screen[g];
-          sv.code = outcode(clip, gx, gy);
-          if (!(sv.code & (kNeedsClip | kInvalid))) project(clip, sv.fx, sv.fy, r.z, r.iw);
         }
       });
     }
   }
+
+  // Per-thread structure-of-arrays outputs of the vertex kernel for one chunk.
+  struct KernelScratch {
+    std::vector<float> f[9];  // clip x y z w, world x y z, z′, 1/w
+    std::vector<int32_t> fx, fy;
+    std::vector<uint32_t> code;
+    void resize(size_t n) {
+      for (auto& v : f) v.resize(n);
+      fx.resize(n);
+      fy.resize(n);
+      code.resize(n);
+    }
+    detail::VertexKernelOut out() {
+      return {f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data(),
+              f[6].data(), fx.data(),   fy.data(),   f[7].data(), f[8].data(), code.data()};
+    }
+  };
+  static thread_local KernelScratch kernel_scratch;
 
   // --- 2. set-up and binning ---
   // One triangle with projected vertices (fixed-point x, y) and their indices.
@@ -603,6 +615,7 @@ struct Rasterizer::Impl {
 };
 
 thread_local std::vector<uint32_t> Rasterizer::Impl::fill_scratch;
+thread_local Rasterizer::Impl::KernelScratch Rasterizer::Impl::kernel_scratch;
 
 Rasterizer::Rasterizer() : impl_(std::make_unique<Impl>()) {}
 Rasterizer::~Rasterizer() = default;

@@ -1,0 +1,99 @@
+// The arithmetic core of the vertex stage (seed 002 §1: model → world → clip → screen; seed 004
+// slide 16): positions to clip space, world space, outcodes, and the fixed-point screen
+// position. A SIMD version through Highway (runtime dispatch to the widest target the CPU has)
+// and a scalar one; both evaluate every lane with the same operations in the same order (no
+// FMA: the project builds with -ffp-contract=off), so they give identical bits — the test in
+// tests/raster/vertex_kernel_test.cpp checks it on random inputs.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+namespace tessera::detail {
+
+// Outcode bits (pipeline.cpp's clip volume and guard band).
+enum : uint32_t {
+  kOutLeft = 1,
+  kOutRight = 2,
+  kOutBottom = 4,
+  kOutTop = 8,
+  kOutNear = 16,  // z_c < 0
+  kOutFar = 32,   // z_c > w
+  kGuardLeft = 64,
+  kGuardRight = 128,
+  kGuardBottom = 256,
+  kGuardTop = 512,
+  kInvalid = 1024,  // a non-finite clip coordinate
+};
+inline constexpr uint32_t kOutVolume = 63;
+inline constexpr uint32_t kNeedsClip =
+    kOutNear | kOutFar | kGuardLeft | kGuardRight | kGuardBottom | kGuardTop;
+
+struct VertexKernelParams {
+  float mvp[16];    // rows of projection · view · world
+  float rot[9];     // world rotation rows
+  float scale = 1;  // world = (R p) · s + T
+  float trans[3] = {0, 0, 0};
+  float gx = 1, gy = 1;          // guard band: |x_c| ≤ gx w, |y_c| ≤ gy w
+  float half_w = 1, half_h = 1;  // image size / 2
+  bool perspective = true;       // 1/w kept for interpolation (orthographic: 1)
+};
+
+// Structure-of-arrays outputs, n entries each. fx, fy, zs, iw are meaningful only where the
+// code has no kNeedsClip or kInvalid bit.
+struct VertexKernelOut {
+  float *cx, *cy, *cz, *cw;  // clip position
+  float *wx, *wy, *wz;       // world position
+  int32_t *fx, *fy;          // fixed-point screen position (8 subpixel bits)
+  float *zs, *iw;            // z′ and 1/w
+  uint32_t* code;
+};
+
+// One vertex by the scalar reference (the SIMD kernel's tail uses it too).
+inline void vertexKernelScalarOne(const VertexKernelParams& p, const float* pos,
+                                  const VertexKernelOut& o) {
+  const float x = pos[0], y = pos[1], z = pos[2];
+  const float* m = p.mvp;
+  const float cx = m[0] * x + m[1] * y + m[2] * z + m[3];
+  const float cy = m[4] * x + m[5] * y + m[6] * z + m[7];
+  const float cz = m[8] * x + m[9] * y + m[10] * z + m[11];
+  const float cw = m[12] * x + m[13] * y + m[14] * z + m[15];
+  *o.cx = cx, *o.cy = cy, *o.cz = cz, *o.cw = cw;
+  const float* r = p.rot;
+  *o.wx = (r[0] * x + r[1] * y + r[2] * z) * p.scale + p.trans[0];
+  *o.wy = (r[3] * x + r[4] * y + r[5] * z) * p.scale + p.trans[1];
+  *o.wz = (r[6] * x + r[7] * y + r[8] * z) * p.scale + p.trans[2];
+  uint32_t code = 0;
+  if (cx < -cw) code |= kOutLeft;
+  if (cx > cw) code |= kOutRight;
+  if (cy < -cw) code |= kOutBottom;
+  if (cy > cw) code |= kOutTop;
+  if (cz < 0) code |= kOutNear;
+  if (cz > cw) code |= kOutFar;
+  const float gxw = p.gx * cw, gyw = p.gy * cw;
+  if (cx < -gxw) code |= kGuardLeft;
+  if (cx > gxw) code |= kGuardRight;
+  if (cy < -gyw) code |= kGuardBottom;
+  if (cy > gyw) code |= kGuardTop;
+  if (!(cx - cx == 0 && cy - cy == 0 && cz - cz == 0 && cw - cw == 0)) code = kInvalid;
+  *o.code = code;
+  if (code & (kNeedsClip | kInvalid)) {
+    *o.fx = *o.fy = 0;
+    *o.zs = *o.iw = 0;
+    return;
+  }
+  const float iw = 1.0f / cw;
+  const float sx = (cx * iw + 1.0f) * p.half_w;
+  const float sy = (1.0f - cy * iw) * p.half_h;
+  *o.fx = int32_t(std::floor(sx * 256.0f + 0.5f));
+  *o.fy = int32_t(std::floor(sy * 256.0f + 0.5f));
+  *o.zs = cz * iw;
+  *o.iw = p.perspective ? iw : 1.0f;
+}
+
+// positions: n × (x, y, z) floats.
+void vertexKernel(const VertexKernelParams& p, const float* positions, size_t n,
+                  const VertexKernelOut& out, bool simd);
+
+}  // namespace tessera::detail

@@ -1,0 +1,106 @@
+// The vertex kernel (src/tessera/raster/vertex_kernel.cpp): the Highway path (the widest
+// target this CPU has) gives the same bits as the scalar path on random vertices, including
+// vertices behind the eye, outside the guard band, huge and non-finite ones; and both agree
+// with a double-precision evaluation of the same formulas.
+#include "tessera/raster/detail/vertex_kernel.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "tessera/core/quat.h"
+#include "tessera/core/transform.h"
+#include "tessera/scene/camera.h"
+
+namespace tessera::detail {
+namespace {
+
+struct Buffers {
+  std::vector<float> f[9];
+  std::vector<int32_t> fx, fy;
+  std::vector<uint32_t> code;
+  explicit Buffers(size_t n) {
+    for (auto& v : f) v.assign(n, -7.0f);
+    fx.assign(n, -7);
+    fy.assign(n, -7);
+    code.assign(n, 7777);
+  }
+  VertexKernelOut out() {
+    return {f[0].data(), f[1].data(), f[2].data(), f[3].data(), f[4].data(), f[5].data(),
+            f[6].data(), fx.data(),   fy.data(),   f[7].data(), f[8].data(), code.data()};
+  }
+};
+
+TEST(VertexKernel, SimdEqualsScalarBitForBitAndDoublePrecision) {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (int trial = 0; trial < 20; ++trial) {
+    // A real camera and a random similarity, as the pipeline builds them.
+    Camera cam = Camera::perspective(0.8f + 0.3f * u(rng), 16.0f / 9, 0.5f, 40);
+    if (trial % 4 == 3) cam.setProjection(ProjectionKind::kOrthographic);
+    cam.lookAt({12 * u(rng), 12 * u(rng), 14}, {u(rng), u(rng), u(rng)}, {0, 1, 0},
+               FrameHandedness::kLeftHanded);
+    const Transform world{
+        Quatf::fromAxisAngle(normalize(Vec3f{u(rng), u(rng), 1}), 3 * u(rng)).toMatrix(),
+        1.5f + u(rng), Vec3f{u(rng), u(rng), u(rng)}};
+    const Mat4f mvp = cam.viewProjectionMatrix() * world.toMatrix();
+    VertexKernelParams p;
+    for (int r = 0; r < 4; ++r)
+      for (int k = 0; k < 4; ++k) p.mvp[4 * r + k] = mvp[r][k];
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) p.rot[3 * r + k] = world.rotation[r][k];
+    p.scale = world.scale;
+    p.trans[0] = world.translation.x, p.trans[1] = world.translation.y;
+    p.trans[2] = world.translation.z;
+    p.gx = 9.5f, p.gy = 16.2f, p.half_w = 960, p.half_h = 540;
+    p.perspective = trial % 4 != 3;
+    const size_t n = 1000 + size_t(trial) * 7;  // a tail that is not a multiple of the lanes
+    std::vector<float> pos(3 * n);
+    for (size_t i = 0; i < 3 * n; ++i) pos[i] = u(rng) * (trial % 3 == 0 ? 1000.0f : 3.0f);
+    pos[3] = std::numeric_limits<float>::quiet_NaN();
+    pos[7] = std::numeric_limits<float>::infinity();
+    pos[11] = 3e38f;
+    Buffers simd(n), scalar(n);
+    vertexKernel(p, pos.data(), n, simd.out(), true);
+    vertexKernel(p, pos.data(), n, scalar.out(), false);
+    for (int k = 0; k < 9; ++k)
+      ASSERT_EQ(std::memcmp(simd.f[k].data(), scalar.f[k].data(), n * sizeof(float)), 0)
+          << "array " << k << " trial " << trial;
+    ASSERT_EQ(simd.fx, scalar.fx);
+    ASSERT_EQ(simd.fy, scalar.fy);
+    ASSERT_EQ(simd.code, scalar.code);
+    EXPECT_EQ(scalar.code[1], kInvalid);
+    EXPECT_EQ(scalar.code[2], kInvalid);
+    size_t projected = 0;
+    for (size_t i = 0; i < n; ++i) {
+      const double x = pos[3 * i], y = pos[3 * i + 1], z = pos[3 * i + 2];
+      if (!std::isfinite(x * y * z) || std::abs(x) + std::abs(y) + std::abs(z) > 1e30) continue;
+      double c[4];
+      for (int r = 0; r < 4; ++r)
+        c[r] = double(p.mvp[4 * r]) * x + double(p.mvp[4 * r + 1]) * y +
+               double(p.mvp[4 * r + 2]) * z + double(p.mvp[4 * r + 3]);
+      const double mag = std::abs(x) + std::abs(y) + std::abs(z) + 1;
+      for (int r = 0; r < 4; ++r) ASSERT_NEAR(scalar.f[r][i], c[r], 1e-5 * mag * 8) << i;
+      const double wx =
+          (double(p.rot[0]) * x + double(p.rot[1]) * y + double(p.rot[2]) * z) * double(p.scale) +
+          double(p.trans[0]);
+      ASSERT_NEAR(scalar.f[4][i], wx, 1e-5 * mag * 8);
+      if (!(scalar.code[i] & (kNeedsClip | kInvalid))) {
+        ++projected;
+        const double sx = (c[0] / c[3] + 1) * double(p.half_w) * 256;
+        ASSERT_NEAR(double(scalar.fx[i]), sx, 2 + 1e-5 * std::abs(sx)) << i;
+        ASSERT_GE(c[2], -1e-4 * std::abs(c[3]));  // in front of the near plane
+      }
+    }
+    if (trial % 3 != 0) {
+      EXPECT_GT(projected, n / 10);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tessera::detail
