@@ -51,7 +51,9 @@ int64_t majorExtent(const Image* clip, bool x_major) {
 }
 
 // Round half up, the rounding every line algorithm here shares with Bresenham.
-int64_t roundHalfUp(double v) { return int64_t(std::floor(v + 0.5)); }
+int64_t roundHalfUp(double v) {
+  return int64_t(std::floor(v + 0.5));
+}
 
 // Slide 2: y = m·x + b, evaluated per step of the major axis (or of x, as the slide does).
 template <typename Plot>
@@ -63,8 +65,8 @@ void lineEquation(Vec2i a, Vec2i b, LineEquationAxis axis, const Image* clip, Pl
   }
   const int sign = ax.d_major > 0 ? 1 : -1;
   int64_t i0, i1;
-  if (!stepRange(ax.a_major, sign, std::abs(ax.d_major), majorExtent(clip, ax.x_major), clip,
-                 i0, i1))
+  if (!stepRange(ax.a_major, sign, std::abs(ax.d_major), majorExtent(clip, ax.x_major), clip, i0,
+                 i1))
     return;
   const double m = double(ax.d_minor) / double(ax.d_major);
   const double c = double(ax.a_minor) - m * double(ax.a_major);
@@ -155,12 +157,15 @@ SmallPolygon clipSlab(const SmallPolygon& in, int axis, double lo, double hi) {
 
 double absArea(const SmallPolygon& p) {
   double twice = 0;
-  for (int i = 0; i < p.n; ++i) twice += cross(p.v[size_t(i)], p.v[size_t(i + 1 == p.n ? 0 : i + 1)]);
+  for (int i = 0; i < p.n; ++i)
+    twice += cross(p.v[size_t(i)], p.v[size_t(i + 1 == p.n ? 0 : i + 1)]);
   return 0.5 * std::abs(twice);
 }
 
 // (major, minor) coordinates of a point, with the major axis the one of larger |Δ|.
-Vec2d toAxes(bool x_major, Vec2d p) { return x_major ? p : Vec2d{p.y, p.x}; }
+Vec2d toAxes(bool x_major, Vec2d p) {
+  return x_major ? p : Vec2d{p.y, p.x};
+}
 
 // Slide 8: coverage = area of the pixel's square inside the width-1 rectangle around a–b.
 // Column by column of the major axis (the rectangle meets at most four pixels of a column), the
@@ -288,8 +293,8 @@ struct FillEdge {
 
 // Edge table + active edge table (see draw2d.h). Calls emit(y, x0, x1) per span.
 template <typename Emit>
-void scanlineFill(std::span<const Contour2d> contours, FillRule rule, int32_t width,
-                  int32_t height, Emit&& emit) {
+void scanlineFill(std::span<const Contour2d> contours, FillRule rule, int32_t width, int32_t height,
+                  Emit&& emit) {
   if (width <= 0 || height <= 0) return;
   std::vector<FillEdge> edges;
   std::vector<int32_t> first_row;
@@ -434,8 +439,9 @@ std::vector<CoveragePixel> wuLinePixels(Vec2d a, Vec2d b) {
 std::vector<PixelSpan> polygonSpans(std::span<const Contour2d> contours, FillRule rule, int width,
                                     int height) {
   std::vector<PixelSpan> out;
-  scanlineFill(contours, rule, width, height,
-               [&](int32_t y, int32_t x0, int32_t x1) { out.push_back({y, x0, x1}); });
+  scanlineFill(contours, rule, width, height, [&](int32_t y, int32_t x0, int32_t x1) {
+    out.push_back({y, x0, x1});
+  });
   return out;
 }
 
@@ -482,11 +488,21 @@ void drawLine(Image& image, Vec2d a, Vec2d b, LineAlgorithm algorithm, Color8 co
                  int32_t(std::clamp(std::round(p.y), -limit, limit))};
   };
   switch (algorithm) {
-    case LineAlgorithm::kEquation: drawLineEquation(image, pixel(a), pixel(b), color); break;
-    case LineAlgorithm::kDda: drawDda(image, pixel(a), pixel(b), color); break;
-    case LineAlgorithm::kBresenham: drawBresenham(image, pixel(a), pixel(b), color); break;
-    case LineAlgorithm::kArea: drawAreaLine(image, a, b, color); break;
-    case LineAlgorithm::kWu: drawWuLine(image, a, b, color); break;
+    case LineAlgorithm::kEquation:
+      drawLineEquation(image, pixel(a), pixel(b), color);
+      break;
+    case LineAlgorithm::kDda:
+      drawDda(image, pixel(a), pixel(b), color);
+      break;
+    case LineAlgorithm::kBresenham:
+      drawBresenham(image, pixel(a), pixel(b), color);
+      break;
+    case LineAlgorithm::kArea:
+      drawAreaLine(image, a, b, color);
+      break;
+    case LineAlgorithm::kWu:
+      drawWuLine(image, a, b, color);
+      break;
   }
 }
 

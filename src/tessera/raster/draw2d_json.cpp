@@ -61,8 +61,7 @@ class Parser {
       base = "/shapes";
       if (doc.contains("size")) {
         const json& s = doc["size"];
-        if (!s.is_array() || s.size() != 2)
-          return fail("/size", "expected [width, height]", s);
+        if (!s.is_array() || s.size() != 2) return fail("/size", "expected [width, height]", s);
         auto w = integer(s[0], "/size/0", 1, limits_.max_side);
         if (!w) return w.status();
         auto h = integer(s[1], "/size/1", 1, limits_.max_side);
@@ -106,7 +105,8 @@ class Parser {
         continue;
       std::string list;
       for (const char* k : allowed) list += (list.empty() ? "" : ", ") + std::string(k);
-      return fail(path + "/" + escapeKey(it.key()), "unknown field (expected one of: " + list + ")");
+      return fail(path + "/" + escapeKey(it.key()),
+                  "unknown field (expected one of: " + list + ")");
     }
     return Status::ok();
   }
@@ -119,8 +119,7 @@ class Parser {
     return v;
   }
 
-  Expected<int64_t> integer(const json& j, const std::string& path, int64_t lo,
-                            int64_t hi) const {
+  Expected<int64_t> integer(const json& j, const std::string& path, int64_t lo, int64_t hi) const {
     const std::string expected = fmt::format("expected an integer in {}..{}", lo, hi);
     if (!j.is_number()) return fail(path, expected, j);
     if (j.is_number_integer()) {  // exact, whatever its size
@@ -234,8 +233,10 @@ class Parser {
         s.algorithm = *a;
       }
       const json& l = j["line"];
-      if (!l.is_array() || l.size() != 4) return fail(path + "/line", "expected [x0, y0, x1, y1]", l);
-      const bool integral = s.algorithm != LineAlgorithm::kWu && s.algorithm != LineAlgorithm::kArea;
+      if (!l.is_array() || l.size() != 4)
+        return fail(path + "/line", "expected [x0, y0, x1, y1]", l);
+      const bool integral =
+          s.algorithm != LineAlgorithm::kWu && s.algorithm != LineAlgorithm::kArea;
       double v[4];
       for (size_t i = 0; i < 4; ++i) {
         const std::string p = fmt::format("{}/line/{}", path, i);
@@ -301,7 +302,8 @@ class Parser {
     if (!cs) return cs.status();
     s.contours = std::move(*cs);
     if (j.contains("edges")) {
-      if (!j["edges"].is_boolean()) return fail(path + "/edges", "expected true or false", j["edges"]);
+      if (!j["edges"].is_boolean())
+        return fail(path + "/edges", "expected true or false", j["edges"]);
       s.edges = j["edges"].get<bool>();
     }
     auto ec = colorField(j, path, "edge_color");
@@ -380,9 +382,9 @@ class Renderer {
   // A fill is bounded by the image (a few operations a pixel), so it is charged after the fact.
   Status drawOne(const FillShape2d& s) {
     TESSERA_TRY(charge(1));
-    const size_t painted =
-        s.boundary ? boundaryFill(image_, s.seed, s.color, *s.boundary, s.connectivity)
-                   : floodFill(image_, s.seed, s.color, s.connectivity);
+    const size_t painted = s.boundary
+                               ? boundaryFill(image_, s.seed, s.color, *s.boundary, s.connectivity)
+                               : floodFill(image_, s.seed, s.color, s.connectivity);
     work_ += 4 * uint64_t(painted);
     return Status::ok();
   }
@@ -463,8 +465,7 @@ Status renderDrawing2d(Image& image, const Drawing2d& drawing, const std::string
                        const Draw2dLimits& limits) {
   Renderer r(image, name, limits);
   for (size_t i = 0; i < drawing.shapes.size(); ++i) {
-    const std::string path =
-        i < drawing.paths.size() ? drawing.paths[i] : fmt::format("/{}", i);
+    const std::string path = i < drawing.paths.size() ? drawing.paths[i] : fmt::format("/{}", i);
     TESSERA_TRY(r.draw(drawing.shapes[i], path));
   }
   return Status::ok();

@@ -48,6 +48,7 @@ struct ClipVertex {
   Vec4f clip;
   Vec3f world;
   Vec3f attr;  // Gouraud colour or world normal (Phong)
+  Vec2f uv;
   int32_t fx = 0, fy = 0;
   float zs = 0, iw = 0;
 };
@@ -109,6 +110,7 @@ ClipVertex lerp(const ClipVertex& a, const ClipVertex& b, float t) {
                  a.clip.z + (b.clip.z - a.clip.z) * t, a.clip.w + (b.clip.w - a.clip.w) * t};
   r.world = l3(a.world, b.world);
   r.attr = l3(a.attr, b.attr);
+  r.uv = Vec2f{a.uv.x + (b.uv.x - a.uv.x) * t, a.uv.y + (b.uv.y - a.uv.y) * t};
   return r;
 }
 
@@ -154,11 +156,13 @@ struct VertexArrays {
   std::vector<ScreenVertex> screen;
   std::vector<RasterVertex> rv;
   std::vector<Vec4f> clip;
+  std::vector<Vec2f> uv;  // textured calls only
 
   void resize(size_t n) {
     screen.resize(n);
     rv.resize(n);
     clip.resize(n);
+    uv.resize(n);
   }
 };
 
@@ -179,6 +183,7 @@ struct Rasterizer::Impl {
   // Per call: first vertex in `verts`, first global triangle, effective shading.
   std::vector<size_t> vertex_base, triangle_base;
   std::vector<Shading> call_shading;
+  std::vector<uint8_t> call_textured;  // texture set and uv per vertex
   VertexArrays verts;
   std::vector<Chunk> chunks;
 
@@ -213,11 +218,13 @@ struct Rasterizer::Impl {
     const size_t n_calls = calls.size();
     vertex_base.assign(n_calls + 1, 0);
     call_shading.resize(n_calls);
+    call_textured.resize(n_calls);
     for (size_t c = 0; c < n_calls; ++c) {
       const TriangleMesh& m = *calls[c].mesh;
       vertex_base[c + 1] = vertex_base[c] + m.positions.size();
       // Without vertex normals a mesh is shaded flat (face normals).
       call_shading[c] = m.normals.size() == m.positions.size() ? calls[c].shading : Shading::kFlat;
+      call_textured[c] = calls[c].material.texture && m.uvs.size() == m.positions.size();
     }
     verts.resize(vertex_base[n_calls]);
     for (size_t c = 0; c < n_calls; ++c) {
@@ -239,6 +246,7 @@ struct Rasterizer::Impl {
       kp.half_h = 0.5f * float(height);
       kp.perspective = perspective;
       const Shading shading = call_shading[c];
+      const bool textured = call_textured[c];
       const ShadeContext sc = shadeContext(call);
       const size_t base = vertex_base[c];
       const float* positions = &m.positions.data()->x;
@@ -257,6 +265,7 @@ struct Rasterizer::Impl {
           sv.fx = ks.fx[j];
           sv.fy = ks.fy[j];
           sv.code = ks.code[j];
+          if (textured) verts.uv[g] = m.uvs[i];
           if (shading == Shading::kGouraud)
             r.attr = shade(sc, r.world, normalizeOrZero(call.world.applyNormal(m.normals[i])));
           else if (shading == Shading::kPhong)
@@ -400,6 +409,7 @@ struct Rasterizer::Impl {
         poly[k].clip = verts.clip[v[k]];
         poly[k].world = verts.rv[v[k]].world;
         poly[k].attr = verts.rv[v[k]].attr;
+        poly[k].uv = call_textured[c] ? verts.uv[v[k]] : Vec2f{0, 0};
       }
       const int n = clipPolygon(poly, 3, any, gx, gy);
       if (n < 3) continue;
@@ -489,6 +499,29 @@ struct Rasterizer::Impl {
       const Vec3f to_eye = perspective ? eye - centre : -view_dir;
       flat_color = shade(sc, centre, dot(n, to_eye) < 0 ? -n : n);
     }
+    // Texture coordinates and the per-triangle parts of their screen derivatives: with
+    // w_k = λ_k/w_k, W = Σ w_k, U = Σ w_k u_k, u = U/W and ∂u/∂x = (∂U/∂x − u ∂W/∂x)/W, where
+    // ∂λ_k/∂x = −dy_k/area, ∂λ_k/∂y = dx_k/area (in pixels) from the edge functions.
+    const bool textured = call_textured[t.call];
+    const Texture* texture = call.material.texture;
+    Vec2f uv[3] = {{0, 0}, {0, 0}, {0, 0}};
+    struct {
+      float wx = 0, wy = 0, ux = 0, uy = 0, vx = 0, vy = 0;
+    } tg;
+    if (textured) {
+      for (int k = 0; k < 3; ++k)
+        uv[k] = (t.v[k] & kChunkVertex) ? ch.extra[t.v[k] & ~kChunkVertex].uv : verts.uv[t.v[k]];
+      for (int k = 0; k < 3; ++k) {
+        const float gxk = float(-dy[k] * kOne) * inv_area * rv[k].iw;
+        const float gyk = float(dx[k] * kOne) * inv_area * rv[k].iw;
+        tg.wx += gxk;
+        tg.wy += gyk;
+        tg.ux += gxk * uv[k].x;
+        tg.uy += gyk * uv[k].x;
+        tg.vx += gxk * uv[k].y;
+        tg.vy += gyk * uv[k].y;
+      }
+    }
     const bool depth_test = call.depth_test;
     const bool wire = call.wireframe || call.wire_overlay;
     float inv_len[3] = {0, 0, 0};
@@ -551,25 +584,42 @@ struct Rasterizer::Impl {
             Vec3f rgb;
             if (on_wire) {
               rgb = wire_color;
-            } else if (t.shading == Shading::kFlat) {
-              rgb = flat_color;
             } else {
               // Perspective-correct weights.
               const float w0 = l0 * rv[0].iw, w1 = l1 * rv[1].iw, w2 = l2 * rv[2].iw;
               const float iw = 1.0f / (w0 + w1 + w2);
               const float b0 = w0 * iw, b1 = w1 * iw, b2 = w2 * iw;
-              const Vec3f a{rv[0].attr.x * b0 + rv[1].attr.x * b1 + rv[2].attr.x * b2,
-                            rv[0].attr.y * b0 + rv[1].attr.y * b1 + rv[2].attr.y * b2,
-                            rv[0].attr.z * b0 + rv[1].attr.z * b1 + rv[2].attr.z * b2};
-              if (t.shading == Shading::kGouraud) {
-                rgb = a;
+              Vec3f tex{1, 1, 1};
+              if (textured) {
+                const float u = uv[0].x * b0 + uv[1].x * b1 + uv[2].x * b2;
+                const float v = uv[0].y * b0 + uv[1].y * b1 + uv[2].y * b2;
+                // The footprint: d(u, v)/d(x, y) of the perspective-correct quotient.
+                const float ux = (tg.ux - u * tg.wx) * iw, uy = (tg.uy - u * tg.wy) * iw;
+                const float vx = (tg.vx - v * tg.wx) * iw, vy = (tg.vy - v * tg.wy) * iw;
+                const float tw = float(texture->width()), th = float(texture->height());
+                const float fx2 = (ux * tw) * (ux * tw) + (vx * th) * (vx * th);
+                const float fy2 = (uy * tw) * (uy * tw) + (vy * th) * (vy * th);
+                const float lod = 0.5f * std::log2(std::max(fx2, fy2));
+                const Vec4f c = texture->sample(u, v, lod);
+                tex = Vec3f{c.x, c.y, c.z};
+              }
+              if (t.shading == Shading::kFlat) {
+                rgb = Vec3f{flat_color.x * tex.x, flat_color.y * tex.y, flat_color.z * tex.z};
               } else {
-                const Vec3f p{rv[0].world.x * b0 + rv[1].world.x * b1 + rv[2].world.x * b2,
-                              rv[0].world.y * b0 + rv[1].world.y * b1 + rv[2].world.y * b2,
-                              rv[0].world.z * b0 + rv[1].world.z * b1 + rv[2].world.z * b2};
-                Vec3f n = normalizeOrZero(a);
-                if (!t.front) n = -n;
-                rgb = shade(sc, p, n);
+                const Vec3f a{rv[0].attr.x * b0 + rv[1].attr.x * b1 + rv[2].attr.x * b2,
+                              rv[0].attr.y * b0 + rv[1].attr.y * b1 + rv[2].attr.y * b2,
+                              rv[0].attr.z * b0 + rv[1].attr.z * b1 + rv[2].attr.z * b2};
+                if (t.shading == Shading::kGouraud) {
+                  rgb = Vec3f{a.x * tex.x, a.y * tex.y, a.z * tex.z};
+                } else {
+                  const Vec3f p{rv[0].world.x * b0 + rv[1].world.x * b1 + rv[2].world.x * b2,
+                                rv[0].world.y * b0 + rv[1].world.y * b1 + rv[2].world.y * b2,
+                                rv[0].world.z * b0 + rv[1].world.z * b1 + rv[2].world.z * b2};
+                  Vec3f n = normalizeOrZero(a);
+                  if (!t.front) n = -n;
+                  const Vec4f& bc = call.material.base_color;
+                  rgb = shadeWithBase(sc, p, n, Vec3f{bc.x * tex.x, bc.y * tex.y, bc.z * tex.z});
+                }
               }
             }
             uint8_t* px = image + pix * 4;

@@ -34,6 +34,7 @@
 #include "tessera/core/transform.h"
 #include "tessera/core/vec.h"
 #include "tessera/mesh/polygon_mesh.h"
+#include "tessera/raster/texture.h"
 #include "tessera/scene/camera.h"
 #include "tessera/scene/scene.h"
 
@@ -55,10 +56,13 @@ struct RasterLight {
 
 // Material as the rasterizer shades it: ambient + Σ lights (diffuse max(0, n·l) · base colour
 // + Blinn-Phong specular (n·h)^shininess · specular), each term times the light colour.
+// With a texture (and uv per vertex on the mesh) the base colour is multiplied by the texture's
+// colour at the pixel: before lighting for Phong, after it for Gouraud and flat shading.
 struct RasterMaterial {
   Vec4f base_color{0.8f, 0.8f, 0.8f, 1};
   Vec3f specular{0, 0, 0};
   float shininess = 0;
+  const Texture* texture = nullptr;  // must outlive the render call
 };
 
 // One mesh drawn with one transform and one state. The mesh must outlive the render call.

@@ -43,6 +43,20 @@ void defaultLights(const Camera& cam, std::vector<RasterLight>& out) {
 
 }  // namespace
 
+const Texture& Renderer::texture(const Scene& scene, TextureHandle handle) {
+  CachedTexture& c = textures_[handle.index];
+  const Image& im = scene.texture(handle);
+  if (c.data != im.pixels.data() || c.width != im.width || c.height != im.height ||
+      c.channels != im.channels || c.texture.levels() == 0) {
+    c.texture = Texture::fromImage(im);
+    c.data = im.pixels.data();
+    c.width = im.width;
+    c.height = im.height;
+    c.channels = im.channels;
+  }
+  return c.texture;
+}
+
 Status Renderer::render(Scene& scene, const Camera& camera, const RenderOptions& options,
                         Image& out, FrameStats* stats) {
   FrameStats fs;
@@ -113,6 +127,8 @@ Status Renderer::render(Scene& scene, const Camera& camera, const RenderOptions&
   }
   calls_.clear();
   calls_.reserve(items.size());
+  // Sized once so the texture pointers the draw calls hold stay valid.
+  if (textures_.size() < scene.textureCount()) textures_.resize(scene.textureCount());
   for (size_t k = 0; k < items.size(); ++k) {
     const uint32_t s = visible.slots[items[k].payload];
     const NodeId id = visible.ids[items[k].payload];
@@ -126,6 +142,7 @@ Status Renderer::render(Scene& scene, const Camera& camera, const RenderOptions&
       c.material.specular = m.specular;
       c.material.shininess = m.shininess;
     }
+    if (es.texture.valid()) c.material.texture = &texture(scene, es.texture);
     c.shading = options.shading.value_or(es.shading);
     c.cull = options.cull.value_or(es.cull_mode);
     c.depth_test = es.depth_test;

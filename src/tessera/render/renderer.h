@@ -44,9 +44,18 @@ class Renderer {
                 FrameStats* stats = nullptr);
 
  private:
+  // Mip chains of the scene's textures, by texture handle; rebuilt when the image changes.
+  struct CachedTexture {
+    const uint8_t* data = nullptr;
+    int width = 0, height = 0, channels = 0;
+    Texture texture;
+  };
+  const Texture& texture(const Scene& scene, TextureHandle handle);
+
   Rasterizer raster_;
   std::vector<DrawCall> calls_;
   std::vector<RasterLight> lights_;
+  std::vector<CachedTexture> textures_;
 };
 
 }  // namespace tessera

@@ -51,10 +51,11 @@ inline float specularPower(float x, float e) {
   return std::pow(x, e);
 }
 
-// Colour of world point p with unit normal n (zero normal: ambient only).
-inline Vec3f shade(const ShadeContext& c, const Vec3f& p, const Vec3f& n) {
+// Colour of world point p with unit normal n (zero normal: ambient only) for diffuse colour
+// `base` (the material's, or textured).
+inline Vec3f shadeWithBase(const ShadeContext& c, const Vec3f& p, const Vec3f& n,
+                           const Vec3f& base) {
   const RasterMaterial& m = *c.material;
-  const Vec3f base{m.base_color.x, m.base_color.y, m.base_color.z};
   Vec3f out{c.ambient.x * base.x, c.ambient.y * base.y, c.ambient.z * base.z};
   const Vec3f v = c.perspective ? normalizeOrZero(c.eye - p) : -c.view_dir;
   const bool specular =
@@ -77,6 +78,11 @@ inline Vec3f shade(const ShadeContext& c, const Vec3f& p, const Vec3f& n) {
                 out.z + term.z * light.color.z};
   }
   return out;
+}
+
+inline Vec3f shade(const ShadeContext& c, const Vec3f& p, const Vec3f& n) {
+  const Vec4f& b = c.material->base_color;
+  return shadeWithBase(c, p, n, Vec3f{b.x, b.y, b.z});
 }
 
 // [0, 1] → 0..255, rounded; NaN → 0.
