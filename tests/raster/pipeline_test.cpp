@@ -240,6 +240,63 @@ TEST(RasterPipeline, ImagesAreBitIdenticalForAnyThreadCountAndSimdPath) {
   }
 }
 
+// Strips and fans (seed 004 slides 25–26) draw exactly the triangles of the equivalent list:
+// a grid as strips with restarts and a disc as a fan give the same image as their lists.
+TEST(RasterPipeline, StripsAndFansEqualTheirTriangleLists) {
+  const int n = 12;
+  TriangleMesh grid_strip, grid_list;
+  for (int y = 0; y <= n; ++y)
+    for (int x = 0; x <= n; ++x)
+      grid_strip.positions.push_back(
+          {float(x) / n - 0.5f, float(y) / n - 0.5f, 0.1f * float(x % 3)});
+  grid_list.positions = grid_strip.positions;
+  for (int y = 0; y < n; ++y) {
+    if (y > 0) grid_strip.indices.push_back(kPrimitiveRestart);
+    for (int x = 0; x <= n; ++x) {
+      grid_strip.indices.push_back(uint32_t(y * (n + 1) + x));
+      grid_strip.indices.push_back(uint32_t((y + 1) * (n + 1) + x));
+    }
+    for (int x = 0; x < n; ++x) {
+      const uint32_t a = uint32_t(y * (n + 1) + x), b = a + 1, c = a + uint32_t(n + 1), d = c + 1;
+      grid_list.addTriangle(a, c, b);  // the strip's winding: (a, c, b), then (b, c, d)
+      grid_list.addTriangle(b, c, d);
+    }
+  }
+  TriangleMesh fan, fan_list;
+  fan.positions.push_back({0, 0, 0.2f});
+  for (int i = 0; i <= 30; ++i) {
+    const float t = 2 * std::numbers::pi_v<float> * float(i) / 30;
+    fan.positions.push_back({0.4f * std::cos(t), 0.4f * std::sin(t), 0});
+  }
+  fan_list.positions = fan.positions;
+  for (uint32_t i = 0; i <= 30; ++i) fan.indices.push_back(i);
+  for (uint32_t i = 1; i < 30; ++i) fan_list.addTriangle(0, i, i + 1);
+  const Camera cam = viewOf({0.2f, 0.3f, 2}, {0, 0, 0}, 200, 150);
+  for (CullMode cull : {CullMode::kNone, CullMode::kBack}) {
+    DrawCall a, b;
+    a.cull = b.cull = cull;
+    a.mesh = &grid_strip;
+    a.primitive = Primitive::kTriangleStrip;
+    b.mesh = &grid_list;
+    DrawCall c = a, d = b;
+    c.mesh = &fan;
+    c.primitive = Primitive::kTriangleFan;
+    c.world = d.world = Transform::fromTranslation({0.3f, 0, 0.3f});
+    d.mesh = &fan_list;
+    Rasterizer r;
+    Image strip_image, list_image;
+    RasterStats s1, s2;
+    const DrawCall first[2] = {a, c}, second[2] = {b, d};
+    ASSERT_TRUE(r.render(cam, first, {}, {}, strip_image, &s1).isOk());
+    ASSERT_TRUE(r.render(cam, second, {}, {}, list_image, &s2).isOk());
+    EXPECT_EQ(s1.triangles_submitted, size_t(2 * n * n + 29));
+    EXPECT_EQ(s1.triangles_submitted, s2.triangles_submitted);
+    EXPECT_EQ(s1.triangles_culled, s2.triangles_culled);
+    EXPECT_GT(s1.pixels_covered, 5000u);
+    EXPECT_EQ(strip_image, list_image);
+  }
+}
+
 TEST(RasterPipeline, BadInputsGiveErrors) {
   Rasterizer r;
   Image img;

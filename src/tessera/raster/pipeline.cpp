@@ -293,6 +293,45 @@ struct Rasterizer::Impl {
   };
   static thread_local KernelScratch kernel_scratch;
 
+  // Strips and fans as triangle lists (each vertex is still transformed once: the vertex
+  // stage works on the vertex arrays, so this costs O(indices) and no transforms).
+  std::vector<std::vector<uint32_t>> expanded;
+  std::vector<std::span<const uint32_t>> call_indices;
+  void expandPrimitives() {
+    expanded.resize(calls.size());
+    call_indices.resize(calls.size());
+    for (size_t c = 0; c < calls.size(); ++c) {
+      const std::vector<uint32_t>& in = calls[c].mesh->indices;
+      if (calls[c].primitive == Primitive::kTriangles) {
+        call_indices[c] = in;
+        continue;
+      }
+      std::vector<uint32_t>& out = expanded[c];
+      out.clear();
+      const bool strip = calls[c].primitive == Primitive::kTriangleStrip;
+      size_t start = 0;  // first index of the current strip or fan
+      for (size_t i = 0; i < in.size(); ++i) {
+        if (in[i] == kPrimitiveRestart) {
+          start = i + 1;
+          continue;
+        }
+        if (i < start + 2) continue;
+        const size_t k = i - start - 2;  // triangle number within this strip or fan
+        if (strip) {
+          const bool odd = k & 1;
+          out.push_back(in[i - 2 + (odd ? 1 : 0)]);
+          out.push_back(in[i - 1 - (odd ? 1 : 0)]);
+          out.push_back(in[i]);
+        } else {
+          out.push_back(in[start]);
+          out.push_back(in[i - 1]);
+          out.push_back(in[i]);
+        }
+      }
+      call_indices[c] = out;
+    }
+  }
+
   // --- 2. set-up and binning ---
   // One triangle with projected vertices (fixed-point x, y) and their indices.
   [[gnu::always_inline]] inline void setupTriangle(Chunk& ch, uint32_t call_index,
@@ -374,7 +413,8 @@ struct Rasterizer::Impl {
       const DrawCall& call = calls[c];
       const TriangleMesh& m = *call.mesh;
       const size_t tri = call.first_triangle + (g - triangle_base[c]);
-      const uint32_t* idx = m.indices.data() + 3 * tri;
+      const std::span<const uint32_t> list = call_indices[c];
+      const uint32_t* idx = list.data() + 3 * tri;
       ++ch.stats.triangles_submitted;
       const uint32_t nv = uint32_t(m.positions.size());
       if (idx[0] >= nv || idx[1] >= nv || idx[2] >= nv) {
@@ -384,7 +424,7 @@ struct Rasterizer::Impl {
       const uint32_t base = uint32_t(vertex_base[c]);
       // Meshes index their vertices in any order: fetch a few triangles ahead.
       constexpr size_t kAhead = 8;
-      if (tri + kAhead < m.indices.size() / 3) {
+      if (tri + kAhead < list.size() / 3) {
         const uint32_t* ahead = idx + 3 * kAhead;
         for (int k = 0; k < 3; ++k)
           if (ahead[k] < nv) __builtin_prefetch(&sv[base + ahead[k]]);
@@ -684,7 +724,7 @@ Status Rasterizer::render(const Camera& camera, std::span<const DrawCall> calls,
                           kMaxImageSide);
   for (size_t c = 0; c < calls.size(); ++c) {
     if (!calls[c].mesh) return Status::errorf("render: draw call {} has no mesh", c);
-    if (calls[c].mesh->indices.size() % 3 != 0)
+    if (calls[c].primitive == Primitive::kTriangles && calls[c].mesh->indices.size() % 3 != 0)
       return Status::errorf("render: draw call {}: index count {} is not a multiple of 3", c,
                             calls[c].mesh->indices.size());
   }
@@ -727,9 +767,10 @@ Status Rasterizer::render(const Camera& camera, std::span<const DrawCall> calls,
   st.vertex_ms = msSince(t0);
 
   auto t1 = Clock::now();
+  im.expandPrimitives();
   im.triangle_base.assign(calls.size() + 1, 0);
   for (size_t c = 0; c < calls.size(); ++c) {
-    const size_t total = calls[c].mesh->triangleCount();
+    const size_t total = im.call_indices[c].size() / 3;
     const size_t first = std::min<size_t>(calls[c].first_triangle, total);
     const size_t count = std::min<size_t>(calls[c].triangle_count, total - first);
     im.triangle_base[c + 1] = im.triangle_base[c] + count;

@@ -65,6 +65,13 @@ struct RasterMaterial {
   const Texture* texture = nullptr;  // must outlive the render call
 };
 
+// How a draw call reads mesh.indices (seed 004 slides 25–26): a list (3 per triangle), a strip
+// (triangle k = i_k, i_k+1, i_k+2, every other one reversed so all keep the first one's winding)
+// or a fan (triangle k = i_0, i_k+1, i_k+2). In strips and fans kPrimitiveRestart starts a new
+// strip or fan.
+enum class Primitive : uint8_t { kTriangles, kTriangleStrip, kTriangleFan };
+inline constexpr uint32_t kPrimitiveRestart = 0xffffffffu;
+
 // One mesh drawn with one transform and one state. The mesh must outlive the render call.
 // Normals: the mesh's per-vertex normals if it has them, else face normals (flat look).
 struct DrawCall {
@@ -76,7 +83,8 @@ struct DrawCall {
   bool depth_test = true;
   bool wireframe = false;     // edges only
   bool wire_overlay = false;  // edges drawn over the shaded triangles
-  uint32_t first_triangle = 0;
+  Primitive primitive = Primitive::kTriangles;
+  uint32_t first_triangle = 0;           // of the triangles the primitive makes
   uint32_t triangle_count = UINT32_MAX;  // clamped to the mesh
   // Lights of this call; empty: the frame's lights (Rasterizer::render's `lights`).
   std::span<const RasterLight> lights;
