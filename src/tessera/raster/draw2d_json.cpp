@@ -438,8 +438,10 @@ Expected<Drawing2d> parseDrawing2d(std::string_view text, const std::string& nam
     // "[json.exception.parse_error.101] parse error at line 1, column 5: ..." → from "parse".
     if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
     return Status::errorf("{}: invalid JSON: {}", name, what);
-  } catch (const std::exception& e) {
-    return Status::errorf("{}: invalid JSON: {}", name, e.what());
+  } catch (const std::exception& e) {  // out_of_range: a number too large for a double
+    std::string what = e.what();
+    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
+    return Status::errorf("{}: invalid JSON: {}", name, what);
   }
   try {
     Parser p(name, limits);

@@ -190,6 +190,7 @@ struct Rasterizer::Impl {
   // Frame buffer.
   std::vector<float> depth;
   std::vector<uint64_t> tile_shaded, tile_covered;
+  std::vector<uint8_t> depth_pending;  // per tile: depth not cleared yet (no triangle reached it)
   std::array<uint8_t, 4> clear_color{};
   std::array<float, kTileSize> clear_depth_row{};
   std::array<uint32_t, kTileSize> clear_color_row{};
@@ -677,12 +678,21 @@ struct Rasterizer::Impl {
     const int tx = int(tile % size_t(tiles_x)), ty = int(tile / size_t(tiles_x));
     const int x0 = tx * kTileSize, y0 = ty * kTileSize;
     const int x1 = std::min(width, x0 + kTileSize) - 1, y1 = std::min(height, y0 + kTileSize) - 1;
-    // Clear the tile's part of the frame buffers (row copies of a cleared tile row).
+    // Clear the tile's part of the frame buffers (row copies of a cleared tile row). A tile no
+    // triangle reached keeps its depth uncleared until depth() asks for it.
+    bool empty = true;
+    for (const Chunk& ch : chunks)
+      empty = empty && ch.tile_offset[tile] == ch.tile_offset[tile + 1];
     const size_t row_bytes = size_t(x1 - x0 + 1) * 4;
     for (int y = y0; y <= y1; ++y) {
       const size_t row = size_t(y) * size_t(width) + size_t(x0);
-      std::memcpy(depth.data() + row, clear_depth_row.data(), row_bytes);
+      if (!empty) std::memcpy(depth.data() + row, clear_depth_row.data(), row_bytes);
       std::memcpy(image + row * 4, clear_color_row.data(), row_bytes);
+    }
+    depth_pending[tile] = empty;
+    if (empty) {
+      tile_shaded[tile] = tile_covered[tile] = 0;
+      return;
     }
     TileContext tc{x0, y0};
     constexpr uint32_t kAhead = 4;
@@ -711,7 +721,18 @@ Rasterizer::Rasterizer() : impl_(std::make_unique<Impl>()) {}
 Rasterizer::~Rasterizer() = default;
 
 const std::vector<float>& Rasterizer::depth() const {
-  return impl_->depth;
+  Impl& im = *impl_;
+  for (size_t tile = 0; tile < im.depth_pending.size(); ++tile) {
+    if (!im.depth_pending[tile]) continue;
+    const int x0 = int(tile % size_t(im.tiles_x)) * kTileSize;
+    const int y0 = int(tile / size_t(im.tiles_x)) * kTileSize;
+    const int x1 = std::min(im.width, x0 + kTileSize), y1 = std::min(im.height, y0 + kTileSize);
+    for (int y = y0; y < y1; ++y)
+      std::memcpy(im.depth.data() + size_t(y) * size_t(im.width) + size_t(x0),
+                  im.clear_depth_row.data(), size_t(x1 - x0) * 4);
+    im.depth_pending[tile] = 0;
+  }
+  return im.depth;
 }
 
 Status Rasterizer::render(const Camera& camera, std::span<const DrawCall> calls,
@@ -797,6 +818,7 @@ Status Rasterizer::render(const Camera& camera, std::span<const DrawCall> calls,
   const size_t tiles = size_t(im.tiles_x) * im.tiles_y;
   im.tile_shaded.assign(tiles, 0);
   im.tile_covered.assign(tiles, 0);
+  im.depth_pending.assign(tiles, 0);
   uint8_t* image = out.pixels.data();
   parallelFor(tiles, 1, [&](size_t b, size_t e) {
     for (size_t t = b; t < e; ++t) im.rasterTile(t, image);
