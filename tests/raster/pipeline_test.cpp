@@ -173,7 +173,9 @@ TEST(RasterPipeline, ClippingMatchesRayCastingThroughPixelCentres) {
         if (std::abs(margin) < 2e-3 || std::abs(z - cam.nearDistance()) < 1e-3) continue;
         ++checked;
         if (drawn != (hit && in_depth)) ++mismatches;
-        if (!drawn) ASSERT_EQ(c.depth[p], 1.0f) << "cleared depth at " << x << "," << y;
+        if (!drawn) {
+          ASSERT_EQ(c.depth[p], 1.0f) << "cleared depth at " << x << "," << y;
+        }
         if (drawn && hit && in_depth) {
           // The z-buffer holds the camera's z′ of the hit point.
           const float ref = cam.project(ray.at(float(t))).z;
