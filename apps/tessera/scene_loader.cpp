@@ -8,6 +8,7 @@
 #include "tessera/mesh/io/mesh_io.h"
 #include "tessera/mesh/normals.h"
 #include "tessera/mesh/triangulate.h"
+#include "tessera/mesh/vertex_cache.h"
 #include "tessera/scene/gltf_import.h"
 #include "tessera/scene/json_scene.h"
 #include "tessera/scene/stream.h"
@@ -24,7 +25,7 @@ bool endsWith(const std::string& s, std::string_view suffix) {
 
 }  // namespace
 
-Expected<Loaded> loadAny(const std::string& path, bool add_normals) {
+Expected<Loaded> loadAny(const std::string& path, bool for_rendering) {
   auto bytes = io::readFileBytes(path);
   if (!bytes) return bytes.status();
   if (isTscData(*bytes)) {
@@ -48,10 +49,16 @@ Expected<Loaded> loadAny(const std::string& path, bool add_normals) {
   if (!flat) return flat.status();
   Loaded l{Scene(), "mesh"};
   TriangleMesh mesh = triangulate(flat->mesh);
-  if (add_normals && mesh.normals.size() != mesh.positions.size()) {
+  if (for_rendering && mesh.normals.size() != mesh.positions.size()) {
     mesh.normals.assign(mesh.positions.size(), Vec3f{0, 0, 0});
     computeTriangleVertexNormals(mesh.positions, mesh.indices, NormalWeighting::kAngle,
                                  mesh.normals);
+  }
+  if (for_rendering) {
+    // For rendering: triangles in vertex-cache order and vertices in first-use order, so the
+    // pipeline's vertex fetches are local (a file's own order is often far from it).
+    optimizeVertexCache(mesh);
+    optimizeVertexFetch(mesh);
   }
   MeshHandle handle = l.scene.addMesh(std::move(mesh));
   auto node = l.scene.addGeometry(l.scene.root(), handle, {});

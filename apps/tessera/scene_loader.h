@@ -15,8 +15,10 @@ struct Loaded {
   std::string format;  // "tsc", "json", "gltf", "mesh"
 };
 
-// Errors name the file. A mesh file without normals gets smooth vertex normals when
-// `add_normals` is set (for rendering).
-Expected<Loaded> loadAny(const std::string& path, bool add_normals = false);
+// Errors name the file. With `for_rendering` a mesh file without normals gets smooth vertex
+// normals, and its triangles and vertices are reordered for the post-transform cache and for
+// fetch locality (mesh/vertex_cache.h); the image is the same up to the order of equal-depth
+// fragments.
+Expected<Loaded> loadAny(const std::string& path, bool for_rendering = false);
 
 }  // namespace tessera::cli
