@@ -82,6 +82,7 @@ tessera_module(scene DEPS core geometry mesh)
 target_link_libraries(tessera_scene PRIVATE nlohmann_json::nlohmann_json)
 tessera_module(visibility DEPS core geometry mesh scene)
 tessera_module(raster DEPS core geometry mesh scene LIBS hwy::hwy)
+target_link_libraries(tessera_raster PRIVATE nlohmann_json::nlohmann_json)
 tessera_module(render DEPS core geometry mesh scene visibility raster)
 
 # Every module, for the programs at the top (the CLI, benchmarks, fuzzers).

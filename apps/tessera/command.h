@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 
 namespace tessera::cli {
 
@@ -20,6 +21,9 @@ struct UsageError {
   std::string message;
 };
 
+// "WxH" with each side in 1..max_side (--size of render and draw2d); UsageError otherwise.
+std::pair<int, int> parseImageSize(const std::string& text, int max_side);
+
 // Each subcommand adds itself to the app and returns the action to run when it was chosen.
 // The action returns the exit status; it may throw UsageError.
 using Action = std::function<int()>;
@@ -29,5 +33,6 @@ Action addGenerate(CLI::App& app);
 Action addScene(CLI::App& app);
 Action addBench(CLI::App& app);
 Action addRender(CLI::App& app);
+Action addDraw2d(CLI::App& app);
 
 }  // namespace tessera::cli

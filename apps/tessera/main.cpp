@@ -1,8 +1,26 @@
 // tessera — the command line of the Tessera engine core. One file per subcommand.
+#include <fmt/format.h>
+
 #include <cstdio>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "command.h"
+
+namespace tessera::cli {
+
+std::pair<int, int> parseImageSize(const std::string& text, int max_side) {
+  int w = 0, h = 0;
+  char x = 0, rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X') ||
+      w < 1 || h < 1 || w > max_side || h > max_side)
+    throw UsageError{
+        fmt::format("--size wants WxH with sides 1..{} (e.g. 640x480), not '{}'", max_side, text)};
+  return {w, h};
+}
+
+}  // namespace tessera::cli
 
 int main(int argc, char** argv) {
   using namespace tessera::cli;
@@ -21,6 +39,7 @@ int main(int argc, char** argv) {
   add(addScene);
   add(addBench);
   add(addRender);
+  add(addDraw2d);
 
   try {
     app.parse(argc, argv);

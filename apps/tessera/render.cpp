@@ -49,16 +49,6 @@ struct RenderCliOptions {
   bool no_simd = false;
 };
 
-std::pair<int, int> parseSize(const std::string& s) {
-  int w = 0, h = 0;
-  char x = 0, extra = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-    throw UsageError{fmt::format("--size: expected WxH (e.g. 1280x720), got \"{}\"", s)};
-  if (w < 1 || h < 1 || w > kMaxImageSide || h > kMaxImageSide)
-    throw UsageError{fmt::format("--size: {}x{} is outside 1..{} per side", w, h, kMaxImageSide)};
-  return {w, h};
-}
-
 Vec3f vec3(const std::vector<float>& v, const char* name) {
   if (v.size() != 3) throw UsageError{fmt::format("{}: expected x,y,z", name)};
   for (float c : v)
@@ -80,7 +70,7 @@ std::string framePath(const std::string& out, int frame) {
 }
 
 int run(const RenderCliOptions& o) {
-  const auto [width, height] = parseSize(o.size);
+  const auto [width, height] = parseImageSize(o.size, kMaxImageSide);
   if (!o.eye.empty() != !o.target.empty()) throw UsageError{"--eye and --target go together"};
   if (o.near && o.far && !(*o.near < *o.far))
     throw UsageError{fmt::format("--near {} must be less than --far {}", *o.near, *o.far)};

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <initializer_list>
@@ -317,34 +318,47 @@ class Parser {
   uint64_t vertices_ = 0;
 };
 
-// Upper bounds of the work of drawing, in pixel and edge operations.
+// Work units, about a nanosecond each (measured at -O2 on one core): a step of an integer
+// line, of Wu's and of the area line; a crossing of the scanline fill, times log2 of the edge
+// count for the sort; a pixel painted by a span; a pixel of a flood fill; an edge visit of the
+// tessellation sweep.
+constexpr uint64_t kLineStep = 8, kWuStep = 50, kAreaStep = 400;
+constexpr uint64_t kCrossing = 8, kSpanPixel = 2, kFloodPixel = 4, kSweepVisit = 25;
+
+// Upper bound of a line's cost: its steps, at most the image's longer side once clipped.
 uint64_t lineCost(Vec2d a, Vec2d b, LineAlgorithm algorithm, const Image& image) {
   const double steps = std::max(std::abs(b.x - a.x), std::abs(b.y - a.y)) + 2;
   const double side = double(std::max(image.width, image.height)) + 2;
-  const bool aa = algorithm == LineAlgorithm::kArea || algorithm == LineAlgorithm::kWu;
-  return uint64_t(std::min(steps, side)) * (aa ? 16 : 1);
+  const uint64_t per_step = algorithm == LineAlgorithm::kArea ? kAreaStep
+                            : algorithm == LineAlgorithm::kWu ? kWuStep
+                                                              : kLineStep;
+  return uint64_t(std::min(steps, side)) * per_step;
 }
 
-// Rows each edge is active on (clipped to the image) plus the clipped bounding box painted.
+// Upper bound of a scanline fill's cost: the rows each edge is active on (clipped to the image)
+// with the sort's log factor, plus the clipped bounding box painted.
 uint64_t polygonCost(std::span<const Contour2d> contours, const Image& image) {
   const double w = image.width, h = image.height;
-  uint64_t cost = uint64_t(h);
+  uint64_t edges = 0, crossings = uint64_t(h);
   double x0 = w, x1 = 0, y0 = h, y1 = 0;
   for (const Contour2d& c : contours) {
     for (size_t i = 0; i < c.size(); ++i) {
       const Vec2d p = c[i], q = c[i + 1 == c.size() ? 0 : i + 1];
       const double lo = std::clamp(std::min(p.y, q.y), 0.0, h);
       const double hi = std::clamp(std::max(p.y, q.y), 0.0, h);
-      cost += uint64_t(hi - lo) + 2;
+      crossings += uint64_t(hi - lo) + 2;
+      ++edges;
       x0 = std::min(x0, p.x);
       x1 = std::max(x1, p.x);
       y0 = std::min(y0, p.y);
       y1 = std::max(y1, p.y);
     }
   }
+  const uint64_t log_edges = uint64_t(std::bit_width(edges + 2));
+  uint64_t cost = crossings * kCrossing * log_edges;
   const double bw = std::clamp(x1, 0.0, w) - std::clamp(x0, 0.0, w);
   const double bh = std::clamp(y1, 0.0, h) - std::clamp(y0, 0.0, h);
-  if (bw > 0 && bh > 0) cost += uint64_t((bw + 1) * (bh + 1));
+  if (bw > 0 && bh > 0) cost += uint64_t((bw + 1) * (bh + 1)) * kSpanPixel;
   return cost;
 }
 
@@ -385,7 +399,7 @@ class Renderer {
     const size_t painted = s.boundary
                                ? boundaryFill(image_, s.seed, s.color, *s.boundary, s.connectivity)
                                : floodFill(image_, s.seed, s.color, s.connectivity);
-    work_ += 4 * uint64_t(painted);
+    work_ += kFloodPixel * uint64_t(painted);
     return Status::ok();
   }
 
@@ -393,11 +407,11 @@ class Renderer {
     TESSERA_TRY(charge(1));
     std::vector<Triangle2d> triangles;
     TessellateOptions options;
-    options.max_work = std::max<uint64_t>(limits_.max_work - work_, 1);
+    options.max_work = std::max<uint64_t>((limits_.max_work - work_) / kSweepVisit, 1);
     TessellateStats stats;
     if (Status st = tessellate(s.contours, s.rule, triangles, options, &stats); !st)
       return Status::errorf("{}: {}: {}", name_, *path_, st.message());
-    work_ += stats.work;
+    work_ += stats.work * kSweepVisit;
     // The triangles do not overlap and are counter-clockwise: filled together under the
     // non-zero rule they give their union (shared edges cancel).
     std::vector<Contour2d> pieces;

@@ -19,13 +19,15 @@
 //   {"tessellate": contours, "rule": r, "color": c, "edges": true|false, "edge_color": c}
 //       the triangles of the polygon under the rule, filled, and with "edges" their outlines
 //       drawn by Bresenham (edge_color default black).
-// Colours are 0..255 integers, alpha default 255; shape colour default black.
+// Colours are 0..255 integers, alpha default 255; shape colour default black. Coordinates are
+// finite with |v| ≤ 2^29 (kMaxLineCoordinate).
 //
 // Errors name the file, the JSON pointer of the offending value and what was expected
 // ("shapes.json: /2/line/3: expected an integer in -536870912..536870912, got 1.5"). Limits
 // keep bad input from exhausting the machine: image sides ≤ 16384, ≤ 10⁶ vertices and 10⁵
-// shapes a document, and a work budget (pixel and edge operations) that a drawing must fit in
-// before it is drawn (a tessellation is stopped when it would overrun it).
+// shapes a document, files ≤ 256 MiB, and a work budget in units of about a nanosecond (5·10⁹
+// by default) that each shape's bound must fit in before it is drawn; a flood fill (at most
+// one image's worth) is charged after it, a tessellation is stopped when it would overrun.
 #pragma once
 
 #include <cstdint>
@@ -78,7 +80,7 @@ struct Draw2dLimits {
   int32_t max_side = 16384;
   uint64_t max_vertices = 1'000'000;
   uint64_t max_shapes = 100'000;
-  uint64_t max_work = 2'000'000'000;  // ≈ seconds of drawing
+  uint64_t max_work = 5'000'000'000;  // work units of about a nanosecond
   uint64_t max_file_bytes = uint64_t(1) << 28;
 };
 
