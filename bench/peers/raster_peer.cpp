@@ -21,6 +21,9 @@
 // (shininess 32) per vertex — Tessera's Gouraud path, llvmpipe's GLSL vertex shader with the
 // same formula.
 //
+// Meshes: triangles in vertex-cache order (Forsyth) and vertices in first-use order, the same
+// for both renderers.
+//
 // Fairness. Both get the same camera, image size, lights and draw order, meshes uploaded once
 // (llvmpipe: VBO + IBO; Tessera: the TriangleMesh), buffers kept across frames, three warm-up
 // frames (llvmpipe compiles its shader variants on the first), and 2 threads: tessera::
@@ -52,6 +55,7 @@
 #include "tessera/mesh/io/mesh_io.h"
 #include "tessera/mesh/normals.h"
 #include "tessera/mesh/triangulate.h"
+#include "tessera/mesh/vertex_cache.h"
 #include "tessera/raster/pipeline.h"
 #include "tessera/scene/camera.h"
 
@@ -130,6 +134,13 @@ const Meshes& meshes() {
     m.armadillo = triangulate(doc->mesh);
     m.armadillo.normals = vertexNormals(m.armadillo);
     m.armadillo_subdivided = subdivide(subdivide(m.armadillo));
+    // Both renderers get the meshes in post-transform-cache order with vertices in first-use
+    // order (what `tessera render` does to a mesh file, and what any engine does to a static
+    // mesh); the file's own order is far from it (median index jump ≈ 4,000 on armadillo).
+    for (TriangleMesh* mesh : {&m.armadillo, &m.armadillo_subdivided}) {
+      optimizeVertexCache(*mesh);
+      optimizeVertexFetch(*mesh);
+    }
     m.ok = true;
     return m;
   }();

@@ -14,6 +14,7 @@
 
 #include "tessera/core/quat.h"
 #include "tessera/core/transform.h"
+#include "tessera/raster/detail/shading.h"
 #include "tessera/scene/camera.h"
 
 namespace tessera::detail {
@@ -98,6 +99,72 @@ TEST(VertexKernel, SimdEqualsScalarBitForBitAndDoublePrecision) {
     }
     if (trial % 3 != 0) {
       EXPECT_GT(projected, n / 10);
+    }
+  }
+}
+
+// The light kernel: SIMD = scalar bit for bit, and both agree with detail/shading.h's shade()
+// (the per-pixel Phong code) to float rounding.
+TEST(LightKernel, SimdEqualsScalarAndMatchesShade) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1, 1);
+  const size_t n = 777;
+  std::vector<float> normals(3 * n), wx(n), wy(n), wz(n);
+  for (size_t i = 0; i < n; ++i) {
+    normals[3 * i] = u(rng), normals[3 * i + 1] = u(rng), normals[3 * i + 2] = u(rng);
+    wx[i] = 5 * u(rng), wy[i] = 5 * u(rng), wz[i] = 5 * u(rng);
+  }
+  normals[0] = normals[1] = normals[2] = 0;  // a zero normal: ambient only
+  KernelLight lights[2];
+  lights[0].dir[0] = 0.48f, lights[0].dir[1] = -0.6f, lights[0].dir[2] = -0.64f;
+  lights[0].color[0] = 0.9f, lights[0].color[1] = 0.8f, lights[0].color[2] = 0.7f;
+  lights[1].point = true;
+  lights[1].pos[0] = 3, lights[1].pos[1] = 4, lights[1].pos[2] = 2;
+  for (bool perspective : {true, false}) {
+    for (int shininess : {0, 1, 32, 77}) {
+      LightKernelParams p;
+      const Quatf q = Quatf::fromAxisAngle(normalize(Vec3f{0.2f, 1, 0.3f}), 0.7f);
+      const Mat3f rot = q.toMatrix();
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) p.rot[3 * r + k] = rot[r][k];
+      p.lights = lights;
+      p.light_count = 2;
+      p.ambient[0] = 0.1f, p.ambient[1] = 0.12f, p.ambient[2] = 0.14f;
+      p.base[0] = 0.8f, p.base[1] = 0.5f, p.base[2] = 0.3f;
+      p.specular[0] = p.specular[1] = p.specular[2] = 0.5f;
+      p.specular_on = shininess > 0;
+      p.shininess = shininess;
+      p.eye[0] = 1, p.eye[1] = 2, p.eye[2] = 9;
+      p.view[0] = 0, p.view[1] = 0, p.view[2] = -1;
+      p.perspective = perspective;
+      std::vector<float> a(3 * n), b(3 * n);
+      lightKernel(p, normals.data(), wx.data(), wy.data(), wz.data(), n, a.data(), true);
+      lightKernel(p, normals.data(), wx.data(), wy.data(), wz.data(), n, b.data(), false);
+      ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(float)), 0);
+      // Against shade().
+      RasterMaterial mat;
+      mat.base_color = {0.8f, 0.5f, 0.3f, 1};
+      mat.specular = {0.5f, 0.5f, 0.5f};
+      mat.shininess = float(shininess);
+      RasterLight rl[2];
+      rl[0].direction = {0.48f, -0.6f, -0.64f};
+      rl[0].color = {0.9f, 0.8f, 0.7f};
+      rl[1].type = LightType::kPoint;
+      rl[1].position = {3, 4, 2};
+      ShadeContext sc;
+      sc.material = &mat;
+      sc.lights = rl;
+      sc.ambient = {0.1f, 0.12f, 0.14f};
+      sc.eye = {1, 2, 9};
+      sc.view_dir = {0, 0, -1};
+      sc.perspective = perspective;
+      for (size_t i = 0; i < n; ++i) {
+        const Vec3f nw = rot * Vec3f{normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]};
+        const Vec3f ref = shade(sc, {wx[i], wy[i], wz[i]}, normalizeOrZero(nw));
+        ASSERT_NEAR(b[3 * i], ref.x, 1e-5f) << i;
+        ASSERT_NEAR(b[3 * i + 1], ref.y, 1e-5f) << i;
+        ASSERT_NEAR(b[3 * i + 2], ref.z, 1e-5f) << i;
+      }
     }
   }
 }

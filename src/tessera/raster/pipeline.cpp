@@ -251,10 +251,49 @@ struct Rasterizer::Impl {
       const ShadeContext sc = shadeContext(call);
       const size_t base = vertex_base[c];
       const float* positions = &m.positions.data()->x;
+      // Lighting by the light kernel (Gouraud colour or Phong world normal) when the exponent
+      // is an integer it handles; otherwise shade() per vertex.
+      detail::LightKernelParams lp;
+      std::vector<detail::KernelLight> kernel_lights;
+      const bool lit = shading == Shading::kGouraud || shading == Shading::kPhong;
+      const RasterMaterial& mat = call.material;
+      const bool specular_on =
+          mat.shininess > 0 && (mat.specular.x > 0 || mat.specular.y > 0 || mat.specular.z > 0);
+      const bool kernel_lighting = lit && (!specular_on ||
+                                           (mat.shininess == float(int(mat.shininess)) &&
+                                            mat.shininess <= 256 && shading == Shading::kGouraud) ||
+                                           shading == Shading::kPhong);
+      if (kernel_lighting) {
+        std::copy(kp.rot, kp.rot + 9, lp.rot);
+        lp.shade = shading == Shading::kGouraud;
+        for (const RasterLight& l : sc.lights) {
+          detail::KernelLight k;
+          k.point = l.type == LightType::kPoint;
+          k.dir[0] = l.direction.x, k.dir[1] = l.direction.y, k.dir[2] = l.direction.z;
+          k.pos[0] = l.position.x, k.pos[1] = l.position.y, k.pos[2] = l.position.z;
+          k.color[0] = l.color.x, k.color[1] = l.color.y, k.color[2] = l.color.z;
+          kernel_lights.push_back(k);
+        }
+        lp.lights = kernel_lights.data();
+        lp.light_count = kernel_lights.size();
+        lp.ambient[0] = sc.ambient.x, lp.ambient[1] = sc.ambient.y, lp.ambient[2] = sc.ambient.z;
+        lp.base[0] = mat.base_color.x, lp.base[1] = mat.base_color.y, lp.base[2] = mat.base_color.z;
+        lp.specular[0] = mat.specular.x, lp.specular[1] = mat.specular.y;
+        lp.specular[2] = mat.specular.z;
+        lp.specular_on = specular_on;
+        lp.shininess = specular_on ? int(mat.shininess) : 0;
+        lp.eye[0] = eye.x, lp.eye[1] = eye.y, lp.eye[2] = eye.z;
+        lp.view[0] = view_dir.x, lp.view[1] = view_dir.y, lp.view[2] = view_dir.z;
+        lp.perspective = perspective;
+      }
+      const float* normals = lit ? &m.normals.data()->x : nullptr;
       parallelFor(m.positions.size(), kVertexGrain, [&](size_t b, size_t e) {
         KernelScratch& ks = kernel_scratch;
         ks.resize(e - b);
         detail::vertexKernel(kp, positions + 3 * b, e - b, ks.out(), options->simd);
+        if (kernel_lighting)
+          detail::lightKernel(lp, normals + 3 * b, ks.f[4].data(), ks.f[5].data(), ks.f[6].data(),
+                              e - b, ks.light.data(), options->simd);
         for (size_t i = b; i < e; ++i) {
           const size_t j = i - b, g = base + i;
           verts.clip[g] = Vec4f{ks.f[0][j], ks.f[1][j], ks.f[2][j], ks.f[3][j]};
@@ -267,10 +306,10 @@ struct Rasterizer::Impl {
           sv.fy = ks.fy[j];
           sv.code = ks.code[j];
           if (textured) verts.uv[g] = m.uvs[i];
-          if (shading == Shading::kGouraud)
+          if (kernel_lighting)
+            r.attr = Vec3f{ks.light[3 * j], ks.light[3 * j + 1], ks.light[3 * j + 2]};
+          else if (shading == Shading::kGouraud)
             r.attr = shade(sc, r.world, normalizeOrZero(call.world.applyNormal(m.normals[i])));
-          else if (shading == Shading::kPhong)
-            r.attr = call.world.applyNormal(m.normals[i]);
         }
       });
     }
@@ -281,8 +320,10 @@ struct Rasterizer::Impl {
     std::vector<float> f[9];  // clip x y z w, world x y z, z′, 1/w
     std::vector<int32_t> fx, fy;
     std::vector<uint32_t> code;
+    std::vector<float> light;  // 3 per vertex: colour or world normal
     void resize(size_t n) {
       for (auto& v : f) v.resize(n);
+      light.resize(3 * n);
       fx.resize(n);
       fy.resize(n);
       code.resize(n);

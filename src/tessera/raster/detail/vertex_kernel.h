@@ -92,6 +92,93 @@ inline void vertexKernelScalarOne(const VertexKernelParams& p, const float* pos,
   *o.iw = p.perspective ? iw : 1.0f;
 }
 
+// Per-vertex lighting (Gouraud) or the world normal (Phong), after the transform kernel:
+// n_w = R n; Gouraud colour = ambient·base + Σ_lights [n̂·l > 0] (base (n̂·l) + specular
+// ((n̂·ĥ)⁺)^shininess) · colour, with n̂ = n_w/|n_w| (0 if n_w = 0), l = −direction or
+// normalize(position − p), ĥ = normalize(l + v), v = normalize(eye − p) (orthographic: −view).
+// The same formula as detail/shading.h, in one fixed order for SIMD and scalar.
+struct KernelLight {
+  bool point = false;
+  float dir[3] = {0, 0, -1};  // direction of travel (directional)
+  float pos[3] = {0, 0, 0};   // position (point)
+  float color[3] = {1, 1, 1};
+};
+struct LightKernelParams {
+  float rot[9];
+  bool shade = true;  // false: output the world normal R n only (Phong)
+  const KernelLight* lights = nullptr;
+  size_t light_count = 0;
+  float ambient[3], base[3], specular[3];
+  bool specular_on = false;
+  int shininess = 0;  // an integer exponent in 1..256 (other exponents: lightScalarPow)
+  float eye[3], view[3];
+  bool perspective = true;
+};
+
+inline float kernelSpecularPower(float x, int e) {
+  float r = 1, b = x;
+  for (int k = e; k > 0; k >>= 1) {
+    if (k & 1) r *= b;
+    b *= b;
+  }
+  return x > 0 ? r : 0.0f;
+}
+
+// One vertex by the scalar reference.
+inline void lightKernelScalarOne(const LightKernelParams& p, const float* nrm, float wx, float wy,
+                                 float wz, float* out) {
+  const float* r = p.rot;
+  const float nx = r[0] * nrm[0] + r[1] * nrm[1] + r[2] * nrm[2];
+  const float ny = r[3] * nrm[0] + r[4] * nrm[1] + r[5] * nrm[2];
+  const float nz = r[6] * nrm[0] + r[7] * nrm[1] + r[8] * nrm[2];
+  if (!p.shade) {
+    out[0] = nx, out[1] = ny, out[2] = nz;
+    return;
+  }
+  auto unit = [](float& x, float& y, float& z) {
+    const float l2 = x * x + y * y + z * z;
+    const float k = l2 > 0 ? 1.0f / std::sqrt(l2) : 0.0f;
+    x *= k, y *= k, z *= k;
+  };
+  float ux = nx, uy = ny, uz = nz;
+  unit(ux, uy, uz);
+  float vx, vy, vz;
+  if (p.perspective) {
+    vx = p.eye[0] - wx, vy = p.eye[1] - wy, vz = p.eye[2] - wz;
+    unit(vx, vy, vz);
+  } else {
+    vx = -p.view[0], vy = -p.view[1], vz = -p.view[2];
+  }
+  float o0 = p.ambient[0] * p.base[0], o1 = p.ambient[1] * p.base[1], o2 = p.ambient[2] * p.base[2];
+  for (size_t i = 0; i < p.light_count; ++i) {
+    const KernelLight& L = p.lights[i];
+    float lx, ly, lz;
+    if (L.point) {
+      lx = L.pos[0] - wx, ly = L.pos[1] - wy, lz = L.pos[2] - wz;
+      unit(lx, ly, lz);
+    } else {
+      lx = -L.dir[0], ly = -L.dir[1], lz = -L.dir[2];
+    }
+    const float nl = ux * lx + uy * ly + uz * lz;
+    float t0 = p.base[0] * nl, t1 = p.base[1] * nl, t2 = p.base[2] * nl;
+    if (p.specular_on) {
+      float hx = lx + vx, hy = ly + vy, hz = lz + vz;
+      unit(hx, hy, hz);
+      const float d = ux * hx + uy * hy + uz * hz;
+      const float s = kernelSpecularPower(d > 0 ? d : 0.0f, p.shininess);
+      t0 = t0 + p.specular[0] * s, t1 = t1 + p.specular[1] * s, t2 = t2 + p.specular[2] * s;
+    }
+    if (nl > 0) {
+      o0 = o0 + t0 * L.color[0], o1 = o1 + t1 * L.color[1], o2 = o2 + t2 * L.color[2];
+    }
+  }
+  out[0] = o0, out[1] = o1, out[2] = o2;
+}
+
+// normals: n × (x, y, z); world position as three arrays; out: n × (r, g, b) interleaved.
+void lightKernel(const LightKernelParams& p, const float* normals, const float* wx, const float* wy,
+                 const float* wz, size_t n, float* out, bool simd);
+
 // positions: n × (x, y, z) floats.
 void vertexKernel(const VertexKernelParams& p, const float* positions, size_t n,
                   const VertexKernelOut& out, bool simd);
