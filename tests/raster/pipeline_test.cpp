@@ -206,13 +206,22 @@ TEST(RasterPipeline, BackFaceCullingKeepsTheSilhouette) {
 
 // The same frame, byte for byte, on 1, 2 and 4 threads and with SIMD off.
 TEST(RasterPipeline, ImagesAreBitIdenticalForAnyThreadCountAndSimdPath) {
+  // Big and tiny triangles (a dense sphere far away: most are sub-pixel), one crossing the near
+  // plane, culling on and off, every shading mode.
   std::vector<TriangleMesh> meshes{*sphere(1, 64, 32), *torus(1.2f, 0.3f, 96, 32),
-                                   tri(*platonicSolid(3, 4))};
+                                   tri(*platonicSolid(3, 4)), *sphere(0.4f, 400, 200),
+                                   TriangleMesh{}};
+  // A floor reaching behind the eye (clipped at the near plane).
+  meshes[4].positions = {{-100, -1, -100}, {100, -1, -100}, {100, -1, 100}, {-100, -1, 100}};
+  meshes[4].addTriangle(0, 2, 1);
+  meshes[4].addTriangle(0, 3, 2);
   std::vector<DrawCall> calls;
+  const Vec3f places[5] = {{-1.5f, 0, 0}, {0, 0, 0}, {1.5f, 0, 0}, {0.3f, 1.2f, -6}, {0, 0, 0}};
   for (size_t i = 0; i < meshes.size(); ++i) {
     DrawCall c;
     c.mesh = &meshes[i];
-    c.world = Transform::fromTranslation({float(i) * 1.5f - 1.5f, 0, 0});
+    c.world = Transform::fromTranslation(places[i]);
+    c.cull = i == 1 ? CullMode::kNone : i == 2 ? CullMode::kFront : CullMode::kBack;
     c.shading = Shading(i % 3);
     c.material.specular = {0.5f, 0.5f, 0.5f};
     c.material.shininess = 32;
@@ -225,6 +234,7 @@ TEST(RasterPipeline, ImagesAreBitIdenticalForAnyThreadCountAndSimdPath) {
   lights[1].position = {2, 3, 4};
   const Camera cam = viewOf({0.5f, 1.5f, 5}, {0, 0, 0}, 331, 217);
   Image ref;
+  RasterStats ref_stats;
   for (int threads : {1, 2, 4}) {
     for (bool simd : {true, false}) {
       ThreadLimit limit(threads);
@@ -235,10 +245,20 @@ TEST(RasterPipeline, ImagesAreBitIdenticalForAnyThreadCountAndSimdPath) {
       RasterStats st;
       ASSERT_TRUE(r.render(cam, calls, lights, o, img, &st).isOk());
       ASSERT_GT(st.pixels_shaded, 20000u);
-      if (ref.pixels.empty())
+      if (ref.pixels.empty()) {
         ref = img;
-      else
+        ref_stats = st;
+        EXPECT_GT(st.triangles_clipped, 0u);
+        EXPECT_GT(st.triangles_degenerate, 10000u);
+      } else {
         ASSERT_EQ(img, ref) << threads << " threads, simd " << simd;
+        EXPECT_EQ(st.triangles_rejected, ref_stats.triangles_rejected);
+        EXPECT_EQ(st.triangles_clipped, ref_stats.triangles_clipped);
+        EXPECT_EQ(st.triangles_culled, ref_stats.triangles_culled);
+        EXPECT_EQ(st.triangles_degenerate, ref_stats.triangles_degenerate);
+        EXPECT_EQ(st.triangles_rasterized, ref_stats.triangles_rasterized);
+        EXPECT_EQ(st.pixels_shaded, ref_stats.pixels_shaded);
+      }
     }
   }
 }

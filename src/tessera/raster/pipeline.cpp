@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "tessera/core/parallel.h"
+#include "tessera/raster/detail/setup_kernel.h"
 #include "tessera/raster/detail/shading.h"
 #include "tessera/raster/detail/vertex_kernel.h"
 
@@ -441,6 +442,60 @@ struct Rasterizer::Impl {
     ++ch.stats.triangles_rasterized;
   }
 
+  // Set-up of triangle `tri` of draw call c: index check, trivial reject, clipping, then
+  // setupTriangle for each piece.
+  void setupOne(Chunk& ch, size_t c, size_t tri) {
+    const ScreenVertex* sv = verts.screen.data();
+    const DrawCall& call = calls[c];
+    const TriangleMesh& m = *call.mesh;
+    const std::span<const uint32_t> list = call_indices[c];
+    const uint32_t* idx = list.data() + 3 * tri;
+    ++ch.stats.triangles_submitted;
+    const uint32_t nv = uint32_t(m.positions.size());
+    if (idx[0] >= nv || idx[1] >= nv || idx[2] >= nv) {
+      ++ch.stats.triangles_degenerate;  // bad index: skipped, never read
+      return;
+    }
+    const uint32_t base = uint32_t(vertex_base[c]);
+    const uint32_t v[3] = {base + idx[0], base + idx[1], base + idx[2]};
+    const ScreenVertex &s0 = sv[v[0]], &s1 = sv[v[1]], &s2 = sv[v[2]];
+    const uint32_t o0 = s0.code, o1 = s1.code, o2 = s2.code;
+    if ((o0 & o1 & o2 & kOutVolume) || ((o0 | o1 | o2) & kInvalid)) {
+      ++ch.stats.triangles_rejected;
+      return;
+    }
+    const uint16_t any = uint16_t((o0 | o1 | o2) & kNeedsClip);
+    if (!any) {
+      const int32_t x[3] = {s0.fx, s1.fx, s2.fx};
+      const int32_t y[3] = {s0.fy, s1.fy, s2.fy};
+      setupTriangle(ch, uint32_t(c), x, y, v);
+      return;
+    }
+    ++ch.stats.triangles_clipped;
+    ClipVertex poly[9];
+    for (int k = 0; k < 3; ++k) {
+      poly[k].clip = verts.clip[v[k]];
+      poly[k].world = verts.rv[v[k]].world;
+      poly[k].attr = verts.rv[v[k]].attr;
+      poly[k].uv = call_textured[c] ? verts.uv[v[k]] : Vec2f{0, 0};
+    }
+    const int n = clipPolygon(poly, 3, any, gx, gy);
+    if (n < 3) return;
+    const uint32_t first = uint32_t(ch.extra.size());
+    for (int k = 0; k < n; ++k) {
+      project(poly[k].clip, poly[k].fx, poly[k].fy, poly[k].zs, poly[k].iw);
+      ch.extra.push_back(poly[k]);
+    }
+    for (int k = 1; k + 1 < n; ++k) {
+      const uint32_t fv[3] = {kChunkVertex | first, kChunkVertex | (first + uint32_t(k)),
+                              kChunkVertex | (first + uint32_t(k) + 1)};
+      const int32_t x[3] = {poly[0].fx, poly[k].fx, poly[k + 1].fx};
+      const int32_t y[3] = {poly[0].fy, poly[k].fy, poly[k + 1].fy};
+      setupTriangle(ch, uint32_t(c), x, y, fv);
+    }
+  }
+  static thread_local std::vector<int32_t> classes_scratch;
+
   void setupChunk(size_t chunk_index, size_t begin, size_t end) {
     Chunk& ch = chunks[chunk_index];
     ch.tris.clear();
@@ -449,64 +504,46 @@ struct Rasterizer::Impl {
     size_t c = size_t(std::upper_bound(triangle_base.begin(), triangle_base.end(), begin) -
                       triangle_base.begin()) -
                1;
-    const ScreenVertex* sv = verts.screen.data();
-    for (size_t g = begin; g < end; ++g) {
+    // Per draw call run: the SIMD pre-pass counts the triangles it can decide; the rest go
+    // through setupOne in their order.
+    static_assert(sizeof(ScreenVertex) == 3 * sizeof(int32_t));
+    size_t g = begin;
+    while (g < end) {
       while (g >= triangle_base[c + 1]) ++c;
       const DrawCall& call = calls[c];
-      const TriangleMesh& m = *call.mesh;
-      const size_t tri = call.first_triangle + (g - triangle_base[c]);
-      const std::span<const uint32_t> list = call_indices[c];
-      const uint32_t* idx = list.data() + 3 * tri;
-      ++ch.stats.triangles_submitted;
-      const uint32_t nv = uint32_t(m.positions.size());
-      if (idx[0] >= nv || idx[1] >= nv || idx[2] >= nv) {
-        ++ch.stats.triangles_degenerate;  // bad index: skipped, never read
-        continue;
+      const size_t run_end = std::min(end, triangle_base[c + 1]);
+      const size_t tri0 = call.first_triangle + (g - triangle_base[c]);
+      const size_t count = run_end - g;
+      detail::SetupKernelParams kp;
+      kp.screen = reinterpret_cast<const int32_t*>(verts.screen.data());
+      kp.base = uint32_t(vertex_base[c]);
+      kp.vertex_count = uint32_t(call.mesh->positions.size());
+      kp.cull = call.cull == CullMode::kBack ? 1 : call.cull == CullMode::kFront ? 2 : 0;
+      kp.front_ccw = front_ccw;
+      kp.width = width;
+      kp.height = height;
+      classes_scratch.resize(count);
+      detail::classifyTriangles(kp, call_indices[c].data() + 3 * tri0, count,
+                                classes_scratch.data(), options->simd);
+      for (size_t k = 0; k < count; ++k) {
+        switch (classes_scratch[k]) {
+          case detail::kTriRejected:
+            ++ch.stats.triangles_submitted;
+            ++ch.stats.triangles_rejected;
+            break;
+          case detail::kTriDegenerate:
+            ++ch.stats.triangles_submitted;
+            ++ch.stats.triangles_degenerate;
+            break;
+          case detail::kTriCulled:
+            ++ch.stats.triangles_submitted;
+            ++ch.stats.triangles_culled;
+            break;
+          default:
+            setupOne(ch, c, tri0 + k);
+        }
       }
-      const uint32_t base = uint32_t(vertex_base[c]);
-      // Meshes index their vertices in any order: fetch a few triangles ahead.
-      constexpr size_t kAhead = 8;
-      if (tri + kAhead < list.size() / 3) {
-        const uint32_t* ahead = idx + 3 * kAhead;
-        for (int k = 0; k < 3; ++k)
-          if (ahead[k] < nv) __builtin_prefetch(&sv[base + ahead[k]]);
-      }
-      const uint32_t v[3] = {base + idx[0], base + idx[1], base + idx[2]};
-      const ScreenVertex &s0 = sv[v[0]], &s1 = sv[v[1]], &s2 = sv[v[2]];
-      const uint32_t o0 = s0.code, o1 = s1.code, o2 = s2.code;
-      if ((o0 & o1 & o2 & kOutVolume) || ((o0 | o1 | o2) & kInvalid)) {
-        ++ch.stats.triangles_rejected;
-        continue;
-      }
-      const uint16_t any = uint16_t((o0 | o1 | o2) & kNeedsClip);
-      if (!any) {
-        const int32_t x[3] = {s0.fx, s1.fx, s2.fx};
-        const int32_t y[3] = {s0.fy, s1.fy, s2.fy};
-        setupTriangle(ch, uint32_t(c), x, y, v);
-        continue;
-      }
-      ++ch.stats.triangles_clipped;
-      ClipVertex poly[9];
-      for (int k = 0; k < 3; ++k) {
-        poly[k].clip = verts.clip[v[k]];
-        poly[k].world = verts.rv[v[k]].world;
-        poly[k].attr = verts.rv[v[k]].attr;
-        poly[k].uv = call_textured[c] ? verts.uv[v[k]] : Vec2f{0, 0};
-      }
-      const int n = clipPolygon(poly, 3, any, gx, gy);
-      if (n < 3) continue;
-      const uint32_t first = uint32_t(ch.extra.size());
-      for (int k = 0; k < n; ++k) {
-        project(poly[k].clip, poly[k].fx, poly[k].fy, poly[k].zs, poly[k].iw);
-        ch.extra.push_back(poly[k]);
-      }
-      for (int k = 1; k + 1 < n; ++k) {
-        const uint32_t fv[3] = {kChunkVertex | first, kChunkVertex | (first + uint32_t(k)),
-                                kChunkVertex | (first + uint32_t(k) + 1)};
-        const int32_t x[3] = {poly[0].fx, poly[k].fx, poly[k + 1].fx};
-        const int32_t y[3] = {poly[0].fy, poly[k].fy, poly[k + 1].fy};
-        setupTriangle(ch, uint32_t(c), x, y, fv);
-      }
+      g = run_end;
     }
     // Bin: count per tile, then fill (counting sort keeps triangle order within a tile).
     const size_t tiles = size_t(tiles_x) * tiles_y;
@@ -756,6 +793,7 @@ struct Rasterizer::Impl {
 };
 
 thread_local std::vector<uint32_t> Rasterizer::Impl::fill_scratch;
+thread_local std::vector<int32_t> Rasterizer::Impl::classes_scratch;
 thread_local Rasterizer::Impl::KernelScratch Rasterizer::Impl::kernel_scratch;
 
 Rasterizer::Rasterizer() : impl_(std::make_unique<Impl>()) {}

@@ -1,0 +1,61 @@
+// A SIMD pre-pass of triangle set-up (seed 004 slides 18–19: back-face culling by the signed
+// area, the bounding box of covered pixel centres; seed 000 "Back-face culling"): classifies a
+// run of triangles so that the ones that are certainly rejected, culled or cover no pixel centre
+// are counted without going through the scalar set-up, which then sees only the rest — in their
+// original order, so the triangles a tile receives and their order do not change.
+//
+// The SIMD path (Highway, runtime dispatch) decides only triangles whose fixed-point edge
+// vectors are below 2^15 subpixels (128 pixels), where the area fits int32 exactly; larger
+// ones, ones needing clipping and ones with an index ≥ vertex_count are left to the scalar set-up
+// (kTriKeep). The scalar path classifies exactly (int64). Either way the counts and the surviving
+// triangles are those the scalar set-up alone would give.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+
+#include "tessera/raster/detail/vertex_kernel.h"
+
+namespace tessera::detail {
+
+enum : int32_t { kTriKeep = 0, kTriRejected = 1, kTriDegenerate = 2, kTriCulled = 3 };
+
+struct SetupKernelParams {
+  const int32_t* screen = nullptr;  // per vertex (fx, fy, code) as three int32
+  uint32_t base = 0;                // first vertex of the draw call in `screen`
+  uint32_t vertex_count = 0;        // of the draw call
+  int cull = 1;                     // 0 none, 1 back faces, 2 front faces
+  bool front_ccw = true;            // front faces appear counter-clockwise on the image
+  int32_t width = 1, height = 1;
+};
+
+inline int32_t classifyTriangleScalar(const SetupKernelParams& p, const uint32_t* idx) {
+  if (idx[0] >= p.vertex_count || idx[1] >= p.vertex_count || idx[2] >= p.vertex_count)
+    return kTriKeep;  // the scalar set-up reports it
+  const int32_t* a = p.screen + 3 * size_t(p.base + idx[0]);
+  const int32_t* b = p.screen + 3 * size_t(p.base + idx[1]);
+  const int32_t* c = p.screen + 3 * size_t(p.base + idx[2]);
+  const uint32_t ca = uint32_t(a[2]), cb = uint32_t(b[2]), cc = uint32_t(c[2]);
+  if ((ca & cb & cc & kOutVolume) || ((ca | cb | cc) & kInvalid)) return kTriRejected;
+  if ((ca | cb | cc) & kNeedsClip) return kTriKeep;
+  const int64_t area = (int64_t(b[0]) - a[0]) * (int64_t(c[1]) - a[1]) -
+                       (int64_t(b[1]) - a[1]) * (int64_t(c[0]) - a[0]);
+  if (area == 0) return kTriDegenerate;
+  const bool front = (area < 0) == p.front_ccw;
+  if ((p.cull == 1 && !front) || (p.cull == 2 && front)) return kTriCulled;
+  const int32_t xmin = std::min({a[0], b[0], c[0]}), xmax = std::max({a[0], b[0], c[0]});
+  const int32_t ymin = std::min({a[1], b[1], c[1]}), ymax = std::max({a[1], b[1], c[1]});
+  const int32_t px0 = std::max(0, ((xmin - 129) >> 8) + 1);
+  const int32_t px1 = std::min(p.width - 1, (xmax - 128) >> 8);
+  const int32_t py0 = std::max(0, ((ymin - 129) >> 8) + 1);
+  const int32_t py1 = std::min(p.height - 1, (ymax - 128) >> 8);
+  if (px0 > px1 || py0 > py1) return kTriDegenerate;
+  return kTriKeep;
+}
+
+// out[t] = class of triangle t (indices 3t .. 3t + 2), t < count.
+void classifyTriangles(const SetupKernelParams& p, const uint32_t* indices, size_t count,
+                       int32_t* out, bool simd);
+
+}  // namespace tessera::detail
