@@ -16,10 +16,24 @@ check render-mesh-eye 0 "$bin" render "$tmp/torus.off" -o "$tmp/torus.png" --siz
 check render-scene 0 "$bin" render "$(dirname "$0")/../../examples/scenes/solids.json" -o "$tmp/s.png" --size 96x64
 check render-turntable 0 "$bin" render "$tmp/torus.off" -o "$tmp/tt.png" --size 48x48 --turntable 3
 check render-turntable-files 0 test -s "$tmp/tt_0002.png"
-# Same image on 1 and 2 threads and without SIMD (byte-identical PNGs).
-"$bin" render -o "$tmp/t1.png" --size 200x120 --threads 1 >/dev/null
-"$bin" render -o "$tmp/t2.png" --size 200x120 --threads 2 --no-simd >/dev/null
-check render-deterministic 0 cmp "$tmp/t1.png" "$tmp/t2.png"
+# Byte-identical PNGs on 1, 2 and 4 threads and without SIMD: the default scene, and armadillo
+# when the real meshes are there (issue 4 "Determinism").
+determinism() {  # determinism NAME ARGS...
+  local name=$1
+  shift
+  "$bin" render "$@" -o "$tmp/$name-ref.png" --threads 1 >/dev/null
+  for variant in "--threads 2" "--threads 4" "--threads 2 --no-simd" "--threads 1 --no-simd"; do
+    # shellcheck disable=SC2086
+    "$bin" render "$@" -o "$tmp/$name-v.png" $variant >/dev/null
+    check "render-deterministic-$name-${variant// /}" 0 cmp "$tmp/$name-ref.png" "$tmp/$name-v.png"
+  done
+}
+determinism default --size 640x360
+determinism default-flat --size 320x180 --shading flat --wire-overlay
+if [[ -n ${TESSERA_MESHES:-} && -e $TESSERA_MESHES/armadillo.off ]]; then
+  determinism armadillo "$TESSERA_MESHES/armadillo.off" --size 800x600
+  determinism armadillo-gouraud "$TESSERA_MESHES/armadillo.off" --size 640x480 --shading gouraud
+fi
 check render-missing 1 "$bin" render "$tmp/none.off" -o "$tmp/x.png"
 expect_grep render-missing-named "$tmp/err" "none.off"
 printf 'OFF\n3 1 0\n0 0 0\n1 0 0\n' >"$tmp/broken.off"
