@@ -10,6 +10,7 @@
 #include <cstring>
 
 #include "tessera/core/parallel.h"
+#include "tessera/raster/detail/pixel_kernel.h"
 #include "tessera/raster/detail/setup_kernel.h"
 #include "tessera/raster/detail/shading.h"
 #include "tessera/raster/detail/vertex_kernel.h"
@@ -650,6 +651,31 @@ struct Rasterizer::Impl {
                              std::sqrt(float(dx[k]) * float(dx[k]) + float(dy[k]) * float(dy[k])));
     std::vector<uint16_t>* counts = t.front ? options->front_counts : options->back_counts;
     const Vec3f wire_color = options->wire_color;
+    // Rows of Gouraud or flat pixels go through the SIMD pixel kernel when their edge values
+    // fit int32 (the scalar loop below is the reference; both give the same bits).
+    const bool row_simd = options->simd && !wire && !counts && !textured &&
+                          (t.shading == Shading::kGouraud || t.shading == Shading::kFlat);
+    detail::PixelRow pr;
+    if (row_simd) {
+      for (int k = 0; k < 3; ++k) {
+        pr.step[k] = int32_t(-dy[k] * kOne);
+        pr.bias[k] = int32_t(bias[k]);
+        pr.z[k] = rv[k].z;
+        pr.iw[k] = rv[k].iw;
+        pr.attr[3 * k] = rv[k].attr.x;
+        pr.attr[3 * k + 1] = rv[k].attr.y;
+        pr.attr[3 * k + 2] = rv[k].attr.z;
+      }
+      pr.inv_area = inv_area;
+      pr.flat[0] = flat_color.x, pr.flat[1] = flat_color.y, pr.flat[2] = flat_color.z;
+      pr.gouraud = t.shading == Shading::kGouraud;
+      pr.depth_test = depth_test;
+      pr.reversed = reversed;
+    }
+    constexpr int64_t kRowLimit = int64_t(1) << 30;
+    const bool steps_fit = std::abs(dy[0]) * kOne * kBlockSize < kRowLimit &&
+                           std::abs(dy[1]) * kOne * kBlockSize < kRowLimit &&
+                           std::abs(dy[2]) * kOne * kBlockSize < kRowLimit;
 
     // Blocks of kBlockSize² pixels aligned to the image grid.
     const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
@@ -674,6 +700,18 @@ struct Rasterizer::Impl {
         for (int y = cy0; y <= cy1; ++y) {
           int64_t e[3];
           for (int k = 0; k < 3; ++k) e[k] = ec[k] + dx[k] * int64_t(y - cy0) * kOne;
+          if (row_simd && steps_fit && std::abs(e[0]) < kRowLimit && std::abs(e[1]) < kRowLimit &&
+              std::abs(e[2]) < kRowLimit) {
+            for (int k = 0; k < 3; ++k) pr.e[k] = int32_t(e[k]);
+            pr.count = cx1 - cx0 + 1;
+            const size_t first = size_t(y) * size_t(width) + size_t(cx0);
+            pr.depth = depth.data() + first;
+            pr.color = image + first * 4;
+            const uint32_t written = detail::shadePixelRow(pr);
+            tc.covered[size_t(y - tc.y0)] |= uint64_t(written) << (cx0 - tc.x0);
+            tc.shaded += uint64_t(__builtin_popcount(written));
+            continue;
+          }
           for (int x = cx0; x <= cx1; ++x) {
             if (x > cx0)
               for (int k = 0; k < 3; ++k) e[k] -= dy[k] * kOne;
