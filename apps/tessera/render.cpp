@@ -70,7 +70,9 @@ std::string framePath(const std::string& out, int frame) {
 }
 
 int run(const RenderCliOptions& o) {
-  const auto [width, height] = parseImageSize(o.size, kMaxImageSide);
+  // Plain ints, not a structured binding: clang 14 cannot capture those in the lambda below.
+  const std::pair<int, int> size = parseImageSize(o.size, kMaxImageSide);
+  const int width = size.first, height = size.second;
   if (!o.eye.empty() != !o.target.empty()) throw UsageError{"--eye and --target go together"};
   if (o.near && o.far && !(*o.near < *o.far))
     throw UsageError{fmt::format("--near {} must be less than --far {}", *o.near, *o.far)};
