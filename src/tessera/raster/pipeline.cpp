@@ -677,6 +677,84 @@ struct Rasterizer::Impl {
                            std::abs(dy[1]) * kOne * kBlockSize < kRowLimit &&
                            std::abs(dy[2]) * kOne * kBlockSize < kRowLimit;
 
+    // One pixel whose centre the triangle covers (e: the biased edge values there): the scalar
+    // reference the SIMD row kernel matches.
+    auto shadePixel = [&](int x, int y, const int64_t* e) {
+      const size_t pix = size_t(y) * size_t(width) + size_t(x);
+      if (counts) ++(*counts)[pix];
+      // Barycentrics from the exact (unbiased) edge values.
+      const float l0 = float(e[0] - bias[0]) * inv_area;
+      const float l1 = float(e[1] - bias[1]) * inv_area;
+      const float l2 = float(e[2] - bias[2]) * inv_area;
+      const float z = rv[0].z * l0 + rv[1].z * l1 + rv[2].z * l2;
+      if (depth_test) {
+        const float dz = depth[pix];
+        if (reversed ? !(z > dz) : !(z < dz)) return;
+      }
+      bool on_wire = false;
+      if (wire) {
+        const float d =
+            std::min({float(e[0] - bias[0]) * inv_len[0], float(e[1] - bias[1]) * inv_len[1],
+                      float(e[2] - bias[2]) * inv_len[2]});
+        on_wire = d < 0.75f;
+        if (call.wireframe && !on_wire) return;
+      }
+      depth[pix] = z;
+      tc.covered[size_t(y - tc.y0)] |= uint64_t(1) << (x - tc.x0);
+      ++tc.shaded;
+      Vec3f rgb;
+      if (on_wire) {
+        rgb = wire_color;
+      } else {
+        // Perspective-correct weights.
+        const float w0 = l0 * rv[0].iw, w1 = l1 * rv[1].iw, w2 = l2 * rv[2].iw;
+        const float iw = 1.0f / (w0 + w1 + w2);
+        const float b0 = w0 * iw, b1 = w1 * iw, b2 = w2 * iw;
+        Vec3f tex{1, 1, 1};
+        if (textured) {
+          const float u = uv[0].x * b0 + uv[1].x * b1 + uv[2].x * b2;
+          const float v = uv[0].y * b0 + uv[1].y * b1 + uv[2].y * b2;
+          // The footprint: d(u, v)/d(x, y) of the perspective-correct quotient.
+          const float ux = (tg.ux - u * tg.wx) * iw, uy = (tg.uy - u * tg.wy) * iw;
+          const float vx = (tg.vx - v * tg.wx) * iw, vy = (tg.vy - v * tg.wy) * iw;
+          const float tw = float(texture->width()), th = float(texture->height());
+          const float fx2 = (ux * tw) * (ux * tw) + (vx * th) * (vx * th);
+          const float fy2 = (uy * tw) * (uy * tw) + (vy * th) * (vy * th);
+          const float lod = 0.5f * std::log2(std::max(fx2, fy2));
+          const Vec4f c = texture->sample(u, v, lod);
+          tex = Vec3f{c.x, c.y, c.z};
+        }
+        if (t.shading == Shading::kFlat) {
+          rgb = Vec3f{flat_color.x * tex.x, flat_color.y * tex.y, flat_color.z * tex.z};
+        } else {
+          const Vec3f a{rv[0].attr.x * b0 + rv[1].attr.x * b1 + rv[2].attr.x * b2,
+                        rv[0].attr.y * b0 + rv[1].attr.y * b1 + rv[2].attr.y * b2,
+                        rv[0].attr.z * b0 + rv[1].attr.z * b1 + rv[2].attr.z * b2};
+          if (t.shading == Shading::kGouraud) {
+            rgb = Vec3f{a.x * tex.x, a.y * tex.y, a.z * tex.z};
+          } else {
+            const Vec3f p{rv[0].world.x * b0 + rv[1].world.x * b1 + rv[2].world.x * b2,
+                          rv[0].world.y * b0 + rv[1].world.y * b1 + rv[2].world.y * b2,
+                          rv[0].world.z * b0 + rv[1].world.z * b1 + rv[2].world.z * b2};
+            Vec3f n = normalizeOrZero(a);
+            if (!t.front) n = -n;
+            const Vec4f& bc = call.material.base_color;
+            rgb = shadeWithBase(sc, p, n, Vec3f{bc.x * tex.x, bc.y * tex.y, bc.z * tex.z});
+          }
+        }
+      }
+      uint8_t* px = image + pix * 4;
+      px[0] = toByte(rgb.x);
+      px[1] = toByte(rgb.y);
+      px[2] = toByte(rgb.z);
+      px[3] = 255;
+    };
+    // A one-pixel box was tested at set-up: the triangle covers that pixel's centre.
+    if (t.x0 == t.x1 && t.y0 == t.y1) {
+      shadePixel(x0, y0, e0);
+      return;
+    }
+
     // Blocks of kBlockSize² pixels aligned to the image grid.
     const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
     for (int by = by0; by <= y1; by += kBlockSize) {
@@ -716,74 +794,7 @@ struct Rasterizer::Impl {
             if (x > cx0)
               for (int k = 0; k < 3; ++k) e[k] -= dy[k] * kOne;
             if (!accept && (e[0] < 0 || e[1] < 0 || e[2] < 0)) continue;
-            const size_t pix = size_t(y) * size_t(width) + size_t(x);
-            if (counts) ++(*counts)[pix];
-            // Barycentrics from the exact (unbiased) edge values.
-            const float l0 = float(e[0] - bias[0]) * inv_area;
-            const float l1 = float(e[1] - bias[1]) * inv_area;
-            const float l2 = float(e[2] - bias[2]) * inv_area;
-            const float z = rv[0].z * l0 + rv[1].z * l1 + rv[2].z * l2;
-            if (depth_test) {
-              const float dz = depth[pix];
-              if (reversed ? !(z > dz) : !(z < dz)) continue;
-            }
-            bool on_wire = false;
-            if (wire) {
-              const float d =
-                  std::min({float(e[0] - bias[0]) * inv_len[0], float(e[1] - bias[1]) * inv_len[1],
-                            float(e[2] - bias[2]) * inv_len[2]});
-              on_wire = d < 0.75f;
-              if (call.wireframe && !on_wire) continue;
-            }
-            depth[pix] = z;
-            tc.covered[size_t(y - tc.y0)] |= uint64_t(1) << (x - tc.x0);
-            ++tc.shaded;
-            Vec3f rgb;
-            if (on_wire) {
-              rgb = wire_color;
-            } else {
-              // Perspective-correct weights.
-              const float w0 = l0 * rv[0].iw, w1 = l1 * rv[1].iw, w2 = l2 * rv[2].iw;
-              const float iw = 1.0f / (w0 + w1 + w2);
-              const float b0 = w0 * iw, b1 = w1 * iw, b2 = w2 * iw;
-              Vec3f tex{1, 1, 1};
-              if (textured) {
-                const float u = uv[0].x * b0 + uv[1].x * b1 + uv[2].x * b2;
-                const float v = uv[0].y * b0 + uv[1].y * b1 + uv[2].y * b2;
-                // The footprint: d(u, v)/d(x, y) of the perspective-correct quotient.
-                const float ux = (tg.ux - u * tg.wx) * iw, uy = (tg.uy - u * tg.wy) * iw;
-                const float vx = (tg.vx - v * tg.wx) * iw, vy = (tg.vy - v * tg.wy) * iw;
-                const float tw = float(texture->width()), th = float(texture->height());
-                const float fx2 = (ux * tw) * (ux * tw) + (vx * th) * (vx * th);
-                const float fy2 = (uy * tw) * (uy * tw) + (vy * th) * (vy * th);
-                const float lod = 0.5f * std::log2(std::max(fx2, fy2));
-                const Vec4f c = texture->sample(u, v, lod);
-                tex = Vec3f{c.x, c.y, c.z};
-              }
-              if (t.shading == Shading::kFlat) {
-                rgb = Vec3f{flat_color.x * tex.x, flat_color.y * tex.y, flat_color.z * tex.z};
-              } else {
-                const Vec3f a{rv[0].attr.x * b0 + rv[1].attr.x * b1 + rv[2].attr.x * b2,
-                              rv[0].attr.y * b0 + rv[1].attr.y * b1 + rv[2].attr.y * b2,
-                              rv[0].attr.z * b0 + rv[1].attr.z * b1 + rv[2].attr.z * b2};
-                if (t.shading == Shading::kGouraud) {
-                  rgb = Vec3f{a.x * tex.x, a.y * tex.y, a.z * tex.z};
-                } else {
-                  const Vec3f p{rv[0].world.x * b0 + rv[1].world.x * b1 + rv[2].world.x * b2,
-                                rv[0].world.y * b0 + rv[1].world.y * b1 + rv[2].world.y * b2,
-                                rv[0].world.z * b0 + rv[1].world.z * b1 + rv[2].world.z * b2};
-                  Vec3f n = normalizeOrZero(a);
-                  if (!t.front) n = -n;
-                  const Vec4f& bc = call.material.base_color;
-                  rgb = shadeWithBase(sc, p, n, Vec3f{bc.x * tex.x, bc.y * tex.y, bc.z * tex.z});
-                }
-              }
-            }
-            uint8_t* px = image + pix * 4;
-            px[0] = toByte(rgb.x);
-            px[1] = toByte(rgb.y);
-            px[2] = toByte(rgb.z);
-            px[3] = 255;
+            shadePixel(x, y, e);
           }
         }
       }
