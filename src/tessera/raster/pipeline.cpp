@@ -658,7 +658,8 @@ struct Rasterizer::Impl {
     detail::PixelRow pr;
     if (row_simd) {
       for (int k = 0; k < 3; ++k) {
-        pr.step[k] = int32_t(-dy[k] * kOne);
+        pr.step[k] = int32_t(-dy[k] * kOne);  // exact when the block fits (checked per block)
+        pr.row_step[k] = int32_t(dx[k] * kOne);
         pr.bias[k] = int32_t(bias[k]);
         pr.z[k] = rv[k].z;
         pr.iw[k] = rv[k].iw;
@@ -671,11 +672,9 @@ struct Rasterizer::Impl {
       pr.gouraud = t.shading == Shading::kGouraud;
       pr.depth_test = depth_test;
       pr.reversed = reversed;
+      pr.stride = size_t(width);
     }
-    constexpr int64_t kRowLimit = int64_t(1) << 30;
-    const bool steps_fit = std::abs(dy[0]) * kOne * kBlockSize < kRowLimit &&
-                           std::abs(dy[1]) * kOne * kBlockSize < kRowLimit &&
-                           std::abs(dy[2]) * kOne * kBlockSize < kRowLimit;
+    constexpr int64_t kBlockLimit = int64_t(1) << 31;
 
     // One pixel whose centre the triangle covers (e: the biased edge values there): the scalar
     // reference the SIMD row kernel matches.
@@ -763,7 +762,7 @@ struct Rasterizer::Impl {
         const int cy0 = std::max(by, y0), cy1 = std::min(by + kBlockSize - 1, y1);
         // Edge values at the corner pixel centres of the clipped block: all < 0 on one edge →
         // reject; all ≥ 0 on every edge → accept without per-pixel tests.
-        bool reject = false, accept = true;
+        bool reject = false, accept = true, block_fits = true;
         int64_t ec[3];
         for (int k = 0; k < 3 && !reject; ++k) {
           ec[k] = e0[k] + dx[k] * int64_t(cy0 - y0) * kOne - dy[k] * int64_t(cx0 - x0) * kOne;
@@ -773,23 +772,29 @@ struct Rasterizer::Impl {
           const int64_t hi = ec[k] + std::max<int64_t>(0, sx) + std::max<int64_t>(0, sy);
           if (hi < 0) reject = true;
           if (lo < 0) accept = false;
+          block_fits = block_fits && lo > -kBlockLimit && hi < kBlockLimit;
         }
         if (reject) continue;
+        // The whole block through the SIMD kernel when every edge value in it fits int32
+        // (extremes at the corners: lo and hi above).
+        if (row_simd && block_fits) {
+          for (int k = 0; k < 3; ++k) pr.e[k] = int32_t(ec[k]);
+          pr.count = cx1 - cx0 + 1;
+          pr.rows = cy1 - cy0 + 1;
+          const size_t first = size_t(cy0) * size_t(width) + size_t(cx0);
+          pr.depth = depth.data() + first;
+          pr.color = image + first * 4;
+          const uint64_t written = detail::shadePixelRow(pr);
+          for (int r = 0; r < pr.rows; ++r) {
+            const uint64_t bits = (written >> (8 * r)) & 0xff;
+            tc.covered[size_t(cy0 + r - tc.y0)] |= bits << (cx0 - tc.x0);
+          }
+          tc.shaded += uint64_t(__builtin_popcountll(written));
+          continue;
+        }
         for (int y = cy0; y <= cy1; ++y) {
           int64_t e[3];
           for (int k = 0; k < 3; ++k) e[k] = ec[k] + dx[k] * int64_t(y - cy0) * kOne;
-          if (row_simd && steps_fit && std::abs(e[0]) < kRowLimit && std::abs(e[1]) < kRowLimit &&
-              std::abs(e[2]) < kRowLimit) {
-            for (int k = 0; k < 3; ++k) pr.e[k] = int32_t(e[k]);
-            pr.count = cx1 - cx0 + 1;
-            const size_t first = size_t(y) * size_t(width) + size_t(cx0);
-            pr.depth = depth.data() + first;
-            pr.color = image + first * 4;
-            const uint32_t written = detail::shadePixelRow(pr);
-            tc.covered[size_t(y - tc.y0)] |= uint64_t(written) << (cx0 - tc.x0);
-            tc.shaded += uint64_t(__builtin_popcount(written));
-            continue;
-          }
           for (int x = cx0; x <= cx1; ++x) {
             if (x > cx0)
               for (int k = 0; k < 3; ++k) e[k] -= dy[k] * kOne;

@@ -11,7 +11,7 @@ HWY_BEFORE_NAMESPACE();
 namespace tessera::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-uint32_t ShadePixelRowSimd(const PixelRow& r) {
+uint64_t ShadePixelRowSimd(const PixelRow& r) {
   const hn::CappedTag<float, 8> df;
   const hn::RebindToSigned<decltype(df)> di;
   const hn::RebindToUnsigned<decltype(df)> du;
@@ -20,57 +20,71 @@ uint32_t ShadePixelRowSimd(const PixelRow& r) {
   const int lanes = int(hn::Lanes(df));
   const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f), c255 = hn::Set(df, 255.0f),
            half = hn::Set(df, 0.5f), inv_area = hn::Set(df, r.inv_area);
-  uint32_t written = 0;
-  for (int x0 = 0; x0 < r.count; x0 += lanes) {
-    const int n = r.count - x0 < lanes ? r.count - x0 : lanes;
-    const auto valid = hn::FirstN(di, size_t(n));
-    const VI lane = hn::Add(hn::Iota(di, 0), hn::Set(di, x0));
-    VI e[3];
-    auto inside = valid;
-    for (int k = 0; k < 3; ++k) {
-      e[k] = hn::Add(hn::Set(di, r.e[k]), hn::Mul(lane, hn::Set(di, r.step[k])));
-      inside = hn::And(inside, hn::Gt(e[k], hn::Set(di, -1)));  // e ≥ 0
+  const VI minus1 = hn::Set(di, -1);
+  const VI s0 = hn::Set(di, r.step[0]), s1 = hn::Set(di, r.step[1]), s2 = hn::Set(di, r.step[2]);
+  const VI b0i = hn::Set(di, r.bias[0]), b1i = hn::Set(di, r.bias[1]), b2i = hn::Set(di, r.bias[2]);
+  const VF z0 = hn::Set(df, r.z[0]), z1 = hn::Set(df, r.z[1]), z2 = hn::Set(df, r.z[2]);
+  const VF iw0 = hn::Set(df, r.iw[0]), iw1 = hn::Set(df, r.iw[1]), iw2 = hn::Set(df, r.iw[2]);
+  const VF a0r = hn::Set(df, r.attr[0]), a0g = hn::Set(df, r.attr[1]), a0b = hn::Set(df, r.attr[2]);
+  const VF a1r = hn::Set(df, r.attr[3]), a1g = hn::Set(df, r.attr[4]), a1b = hn::Set(df, r.attr[5]);
+  const VF a2r = hn::Set(df, r.attr[6]), a2g = hn::Set(df, r.attr[7]), a2b = hn::Set(df, r.attr[8]);
+  const auto alpha = hn::Set(du, 0xff000000u);
+  auto toByte = [&](VF v) {
+    const VI t = hn::ConvertTo(di, hn::Add(hn::Mul(v, c255), half));
+    const VI b = hn::IfThenElse(hn::RebindMask(di, hn::Ge(v, one)), hn::Set(di, 255), t);
+    return hn::BitCast(du, hn::IfThenElseZero(hn::RebindMask(di, hn::Gt(v, zero)), b));
+  };
+  uint64_t written = 0;
+  for (int row = 0; row < r.rows; ++row) {
+    // Modular (wrap-around) arithmetic: a step may not fit int32 on its own, but the values
+    // the caller checked do, and wrap-around gives them exactly.
+    auto at = [row](int32_t e, int32_t s) {
+      return int32_t(uint32_t(e) + uint32_t(row) * uint32_t(s));
+    };
+    const int32_t re0 = at(r.e[0], r.row_step[0]), re1 = at(r.e[1], r.row_step[1]),
+                  re2 = at(r.e[2], r.row_step[2]);
+    float* depth_row = r.depth + size_t(row) * r.stride;
+    uint32_t* color_row = reinterpret_cast<uint32_t*>(r.color) + size_t(row) * r.stride;
+    for (int x0 = 0; x0 < r.count; x0 += lanes) {
+      const auto valid = hn::FirstN(di, size_t(r.count - x0));
+      const VI lane = hn::Add(hn::Iota(di, 0), hn::Set(di, x0));
+      const VI e0 = hn::Add(hn::Set(di, re0), hn::Mul(lane, s0));
+      const VI e1 = hn::Add(hn::Set(di, re1), hn::Mul(lane, s1));
+      const VI e2 = hn::Add(hn::Set(di, re2), hn::Mul(lane, s2));
+      const auto inside = hn::And(
+          valid, hn::And(hn::Gt(e0, minus1), hn::And(hn::Gt(e1, minus1), hn::Gt(e2, minus1))));
+      if (hn::AllFalse(di, inside)) continue;
+      const VF l0 = hn::Mul(hn::ConvertTo(df, hn::Sub(e0, b0i)), inv_area);
+      const VF l1 = hn::Mul(hn::ConvertTo(df, hn::Sub(e1, b1i)), inv_area);
+      const VF l2 = hn::Mul(hn::ConvertTo(df, hn::Sub(e2, b2i)), inv_area);
+      const VF z = hn::Add(hn::Add(hn::Mul(z0, l0), hn::Mul(z1, l1)), hn::Mul(z2, l2));
+      auto pass = hn::RebindMask(df, inside);
+      float* dp = depth_row + x0;
+      if (r.depth_test) {
+        const VF old_depth = hn::MaskedLoad(pass, df, dp);
+        pass = hn::And(pass, r.reversed ? hn::Gt(z, old_depth) : hn::Lt(z, old_depth));
+        if (hn::AllFalse(df, pass)) continue;
+      }
+      hn::BlendedStore(z, pass, df, dp);
+      VF cr, cg, cb;
+      if (r.gouraud) {
+        const VF w0 = hn::Mul(l0, iw0), w1 = hn::Mul(l1, iw1), w2 = hn::Mul(l2, iw2);
+        const VF iw = hn::Div(one, hn::Add(hn::Add(w0, w1), w2));
+        const VF b0 = hn::Mul(w0, iw), b1 = hn::Mul(w1, iw), b2 = hn::Mul(w2, iw);
+        cr = hn::Add(hn::Add(hn::Mul(a0r, b0), hn::Mul(a1r, b1)), hn::Mul(a2r, b2));
+        cg = hn::Add(hn::Add(hn::Mul(a0g, b0), hn::Mul(a1g, b1)), hn::Mul(a2g, b2));
+        cb = hn::Add(hn::Add(hn::Mul(a0b, b0), hn::Mul(a1b, b1)), hn::Mul(a2b, b2));
+      } else {
+        cr = hn::Set(df, r.flat[0]), cg = hn::Set(df, r.flat[1]), cb = hn::Set(df, r.flat[2]);
+      }
+      // toByte: NaN and ≤ 0 → 0, ≥ 1 → 255, else truncate(v·255 + ½); RGBA little-endian.
+      const auto packed = hn::Or(hn::Or(alpha, toByte(cr)), hn::Or(hn::ShiftLeft<8>(toByte(cg)),
+                                                                   hn::ShiftLeft<16>(toByte(cb))));
+      hn::BlendedStore(packed, hn::RebindMask(du, pass), du, color_row + x0);
+      uint8_t bits[8] = {0};
+      hn::StoreMaskBits(df, pass, bits);
+      written |= uint64_t(bits[0]) << (8 * row + x0);
     }
-    if (hn::AllFalse(di, inside)) continue;
-    VF l[3];
-    for (int k = 0; k < 3; ++k)
-      l[k] = hn::Mul(hn::ConvertTo(df, hn::Sub(e[k], hn::Set(di, r.bias[k]))), inv_area);
-    const VF z =
-        hn::Add(hn::Add(hn::Mul(hn::Set(df, r.z[0]), l[0]), hn::Mul(hn::Set(df, r.z[1]), l[1])),
-                hn::Mul(hn::Set(df, r.z[2]), l[2]));
-    auto pass = hn::RebindMask(df, inside);
-    float* dp = r.depth + x0;
-    const VF old_depth = hn::MaskedLoad(pass, df, dp);
-    if (r.depth_test)
-      pass = hn::And(pass, r.reversed ? hn::Gt(z, old_depth) : hn::Lt(z, old_depth));
-    if (hn::AllFalse(df, pass)) continue;
-    hn::BlendedStore(z, pass, df, dp);
-    VF rgb[3];
-    if (r.gouraud) {
-      const VF w0 = hn::Mul(l[0], hn::Set(df, r.iw[0])), w1 = hn::Mul(l[1], hn::Set(df, r.iw[1])),
-               w2 = hn::Mul(l[2], hn::Set(df, r.iw[2]));
-      const VF iw = hn::Div(one, hn::Add(hn::Add(w0, w1), w2));
-      const VF b0 = hn::Mul(w0, iw), b1 = hn::Mul(w1, iw), b2 = hn::Mul(w2, iw);
-      for (int c = 0; c < 3; ++c)
-        rgb[c] = hn::Add(
-            hn::Add(hn::Mul(hn::Set(df, r.attr[c]), b0), hn::Mul(hn::Set(df, r.attr[3 + c]), b1)),
-            hn::Mul(hn::Set(df, r.attr[6 + c]), b2));
-    } else {
-      for (int c = 0; c < 3; ++c) rgb[c] = hn::Set(df, r.flat[c]);
-    }
-    // toByte: NaN and ≤ 0 → 0, ≥ 1 → 255, else truncate(v·255 + ½).
-    hn::Vec<decltype(du)> packed = hn::Set(du, 0xff000000u);
-    for (int c = 0; c < 3; ++c) {
-      const VI t = hn::ConvertTo(di, hn::Add(hn::Mul(rgb[c], c255), half));
-      VI b = hn::IfThenElse(hn::RebindMask(di, hn::Ge(rgb[c], one)), hn::Set(di, 255), t);
-      b = hn::IfThenElseZero(hn::RebindMask(di, hn::Gt(rgb[c], zero)), b);
-      packed = hn::Or(packed, hn::ShiftLeftSame(hn::BitCast(du, b), 8 * c));
-    }
-    const auto pass_u = hn::RebindMask(du, pass);
-    hn::BlendedStore(packed, pass_u, du, reinterpret_cast<uint32_t*>(r.color) + x0);
-    uint8_t bits[8] = {0};
-    hn::StoreMaskBits(df, pass, bits);
-    written |= uint32_t(bits[0]) << x0;
   }
   return written;
 }
@@ -83,7 +97,7 @@ namespace tessera::detail {
 
 HWY_EXPORT(ShadePixelRowSimd);
 
-uint32_t shadePixelRow(const PixelRow& row) {
+uint64_t shadePixelRow(const PixelRow& row) {
   return HWY_DYNAMIC_DISPATCH(ShadePixelRowSimd)(row);
 }
 

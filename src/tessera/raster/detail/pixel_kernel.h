@@ -12,10 +12,11 @@
 
 namespace tessera::detail {
 
+// A rectangle of up to 8 × 8 pixels (one block, clipped): rows × count pixels.
 struct PixelRow {
-  // Edge values at the row's first pixel, bias included, and their step per pixel in x; the
-  // caller guarantees |e| + 8·|step| < 2^31 (so every value of the row fits int32).
-  int32_t e[3], step[3], bias[3];
+  // Edge values at the first pixel, bias included, and their steps per pixel in x and y; the
+  // caller guarantees every value over the rectangle fits int32 (it checks the corners).
+  int32_t e[3], step[3], row_step[3], bias[3];
   float inv_area;
   float z[3], iw[3];
   float attr[9];  // per vertex r, g, b (Gouraud)
@@ -23,12 +24,15 @@ struct PixelRow {
   bool gouraud = true;
   bool depth_test = true;
   bool reversed = false;
-  int count = 0;             // pixels in the row (1..8)
+  int count = 0;             // pixels per row (1..8)
+  int rows = 1;              // rows (1..8)
+  size_t stride = 0;         // pixels from one row to the next
   float* depth = nullptr;    // first pixel's depth
   uint8_t* color = nullptr;  // first pixel's RGBA
 };
 
-// Shades the row; returns the bit mask of pixels written (bit i = pixel i).
-uint32_t shadePixelRow(const PixelRow& row);
+// Shades the rectangle; returns the bit masks of pixels written, 8 bits a row (bit 8·r + i =
+// pixel i of row r).
+uint64_t shadePixelRow(const PixelRow& row);
 
 }  // namespace tessera::detail
