@@ -411,16 +411,16 @@ struct Rasterizer::Impl {
       // One candidate pixel (most triangles of dense meshes): test its centre now, with the
       // raster stage's edge functions and top-left rule, so misses are never binned.
       const int64_t cx = int64_t(px0) * kOne + kHalf, cy = int64_t(py0) * kOne + kHalf;
-      const int32_t vx[3] = {x[0], x[o1], x[o2]}, vy[3] = {y[0], y[o1], y[o2]};
-      for (int k = 0; k < 3; ++k) {
-        const int a = (k + 1) % 3, b = (k + 2) % 3;
-        const int64_t ex = int64_t(vx[b]) - vx[a], ey = int64_t(vy[b]) - vy[a];
-        const int64_t e = ex * (cy - vy[a]) - ey * (cx - vx[a]);
-        const bool top_left = ey < 0 || (ey == 0 && ex > 0);
-        if (e < 0 || (e == 0 && !top_left)) {
-          ++ch.stats.triangles_degenerate;  // covers no pixel centre
-          return;
-        }
+      // Edge a → b covers the centre: E > 0, or E = 0 on a top or left edge.
+      auto covers = [cx, cy](int64_t ax, int64_t ay, int64_t bx, int64_t by) {
+        const int64_t ex = bx - ax, ey = by - ay;
+        const int64_t e = ex * (cy - ay) - ey * (cx - ax);
+        return e > 0 || (e == 0 && (ey < 0 || (ey == 0 && ex > 0)));
+      };
+      const int64_t ax = x[0], ay = y[0], bx = x[o1], by = y[o1], qx = x[o2], qy = y[o2];
+      if (!covers(bx, by, qx, qy) || !covers(qx, qy, ax, ay) || !covers(ax, ay, bx, by)) {
+        ++ch.stats.triangles_degenerate;  // covers no pixel centre
+        return;
       }
     }
     SetupTri& s = ch.tris.emplace_back();

@@ -64,7 +64,24 @@ void ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT indic
     const V px1 = hn::Min(w1, hn::ShiftRight<8>(hn::Sub(xmax, c128)));
     const V py0 = hn::Max(zero, hn::Add(hn::ShiftRight<8>(hn::Sub(ymin, c129)), onev));
     const V py1 = hn::Min(h1, hn::ShiftRight<8>(hn::Sub(ymax, c128)));
-    const auto empty = hn::Or(hn::Gt(px0, px1), hn::Gt(py0, py1));
+    auto empty = hn::Or(hn::Gt(px0, px1), hn::Gt(py0, py1));
+    // One candidate pixel: its centre tested as the scalar set-up does (vertices ordered to a
+    // positive area, edges B→C, C→A, A→B, top-left rule); all values < 2^24 here, exact.
+    const auto single = hn::And(hn::Eq(px0, px1), hn::Eq(py0, py1));
+    if (!hn::AllFalse(d, single)) {
+      const V cx = hn::Add(hn::ShiftLeft<8>(px0), c128), cy = hn::Add(hn::ShiftLeft<8>(py0), c128);
+      const V bx = hn::IfThenElse(ccw, x2, x1), by = hn::IfThenElse(ccw, y2, y1);
+      const V qx = hn::IfThenElse(ccw, x1, x2), qy = hn::IfThenElse(ccw, y1, y2);
+      auto covers = [&](V ax, V ay, V ex_to, V ey_to) {
+        const V ex = hn::Sub(ex_to, ax), ey = hn::Sub(ey_to, ay);
+        const V e = hn::Sub(hn::Mul(ex, hn::Sub(cy, ay)), hn::Mul(ey, hn::Sub(cx, ax)));
+        const auto top_left = hn::Or(hn::Lt(ey, zero), hn::And(hn::Eq(ey, zero), hn::Gt(ex, zero)));
+        return hn::Or(hn::Gt(e, zero), hn::And(hn::Eq(e, zero), top_left));
+      };
+      const auto inside =
+          hn::And(hn::And(covers(bx, by, qx, qy), covers(qx, qy, x0, y0)), covers(x0, y0, bx, by));
+      empty = hn::Or(empty, hn::AndNot(inside, single));
+    }
     // The scalar order of decisions: rejected, degenerate area, culled, empty box.
     V cls = hn::IfThenElse(empty, hn::Set(d, kTriDegenerate), zero);
     cls = hn::IfThenElse(culled, hn::Set(d, kTriCulled), cls);

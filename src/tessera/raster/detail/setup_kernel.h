@@ -5,7 +5,8 @@
 // original order, so the triangles a tile receives and their order do not change.
 //
 // The SIMD path (Highway, runtime dispatch) decides only triangles whose fixed-point edge
-// vectors are below 2^15 subpixels (128 pixels), where the area fits int32 exactly; larger
+// vectors are below 2^15 subpixels (128 pixels), where the area fits int32 exactly, and also
+// tests the centre of a one-pixel bounding box as the set-up does; larger
 // ones, ones needing clipping and ones with an index ≥ vertex_count are left to the scalar set-up
 // (kTriKeep). The scalar path classifies exactly (int64). Either way the counts and the surviving
 // triangles are those the scalar set-up alone would give.
