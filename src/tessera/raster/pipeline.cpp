@@ -596,8 +596,9 @@ struct Rasterizer::Impl {
     const DrawCall& call = calls[t.call];
     int64_t dx[3], dy[3], e0[3], bias[3];
     const int64_t px0 = int64_t(x0) * kOne + kHalf, py0 = int64_t(y0) * kOne + kHalf;
+    constexpr int kFrom[3] = {1, 2, 0}, kTo[3] = {2, 0, 1};  // edge k: vertex k+1 → k+2
     for (int k = 0; k < 3; ++k) {
-      const int a = (k + 1) % 3, b = (k + 2) % 3;
+      const int a = kFrom[k], b = kTo[k];
       dx[k] = int64_t(t.x[b]) - t.x[a];
       dy[k] = int64_t(t.y[b]) - t.y[a];
       const bool top_left = dy[k] < 0 || (dy[k] == 0 && dx[k] > 0);
