@@ -754,6 +754,17 @@ struct Rasterizer::Impl {
       shadePixel(x0, y0, e0);
       return;
     }
+    // Tiny boxes (≤ 4 pixels): test each centre directly, no block logic.
+    if ((x1 - x0 + 1) * (y1 - y0 + 1) <= 4) {
+      for (int y = y0; y <= y1; ++y)
+        for (int x = x0; x <= x1; ++x) {
+          int64_t e[3];
+          for (int k = 0; k < 3; ++k)
+            e[k] = e0[k] + dx[k] * int64_t(y - y0) * kOne - dy[k] * int64_t(x - x0) * kOne;
+          if (e[0] >= 0 && e[1] >= 0 && e[2] >= 0) shadePixel(x, y, e);
+        }
+      return;
+    }
 
     // Blocks of kBlockSize² pixels aligned to the image grid.
     const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
