@@ -186,6 +186,11 @@ struct Rasterizer::Impl {
   std::vector<size_t> vertex_base, triangle_base;
   std::vector<Shading> call_shading;
   std::vector<uint8_t> call_textured;  // texture set and uv per vertex
+  // Per call: the lighting of the light kernel (Gouraud per vertex, Phong per pixel), and
+  // whether its Phong pixels can take the SIMD path (integer shininess ≤ 256).
+  std::vector<detail::LightKernelParams> call_light;
+  std::vector<std::vector<detail::KernelLight>> call_kernel_lights;
+  std::vector<uint8_t> call_phong_simd;
   VertexArrays verts;
   std::vector<Chunk> chunks;
 
@@ -222,6 +227,9 @@ struct Rasterizer::Impl {
     vertex_base.assign(n_calls + 1, 0);
     call_shading.resize(n_calls);
     call_textured.resize(n_calls);
+    call_light.resize(n_calls);
+    call_kernel_lights.resize(n_calls);
+    call_phong_simd.assign(n_calls, 0);
     for (size_t c = 0; c < n_calls; ++c) {
       const TriangleMesh& m = *calls[c].mesh;
       vertex_base[c + 1] = vertex_base[c] + m.positions.size();
@@ -255,8 +263,9 @@ struct Rasterizer::Impl {
       const float* positions = &m.positions.data()->x;
       // Lighting by the light kernel (Gouraud colour or Phong world normal) when the exponent
       // is an integer it handles; otherwise shade() per vertex.
-      detail::LightKernelParams lp;
-      std::vector<detail::KernelLight> kernel_lights;
+      detail::LightKernelParams& lp = call_light[c];
+      std::vector<detail::KernelLight>& kernel_lights = call_kernel_lights[c];
+      kernel_lights.clear();
       const bool lit = shading == Shading::kGouraud || shading == Shading::kPhong;
       const RasterMaterial& mat = call.material;
       const bool specular_on =
@@ -265,6 +274,9 @@ struct Rasterizer::Impl {
                                            (mat.shininess == float(int(mat.shininess)) &&
                                             mat.shininess <= 256 && shading == Shading::kGouraud) ||
                                            shading == Shading::kPhong);
+      call_phong_simd[c] =
+          kernel_lighting && shading == Shading::kPhong &&
+          (!specular_on || (mat.shininess == float(int(mat.shininess)) && mat.shininess <= 256));
       if (kernel_lighting) {
         std::copy(kp.rot, kp.rot + 9, lp.rot);
         lp.shade = shading == Shading::kGouraud;
@@ -654,8 +666,10 @@ struct Rasterizer::Impl {
     const Vec3f wire_color = options->wire_color;
     // Rows of Gouraud or flat pixels go through the SIMD pixel kernel when their edge values
     // fit int32 (the scalar loop below is the reference; both give the same bits).
-    const bool row_simd = options->simd && !wire && !counts && !textured &&
-                          (t.shading == Shading::kGouraud || t.shading == Shading::kFlat);
+    const bool phong_simd = t.shading == Shading::kPhong && call_phong_simd[t.call];
+    const bool row_simd =
+        options->simd && !wire && !counts && !textured &&
+        (t.shading == Shading::kGouraud || t.shading == Shading::kFlat || phong_simd);
     detail::PixelRow pr;
     if (row_simd) {
       for (int k = 0; k < 3; ++k) {
@@ -671,6 +685,14 @@ struct Rasterizer::Impl {
       pr.inv_area = inv_area;
       pr.flat[0] = flat_color.x, pr.flat[1] = flat_color.y, pr.flat[2] = flat_color.z;
       pr.gouraud = t.shading == Shading::kGouraud;
+      pr.phong = phong_simd;
+      pr.front = t.front;
+      pr.light = &call_light[t.call];
+      for (int k = 0; k < 3; ++k) {
+        pr.world[3 * k] = rv[k].world.x;
+        pr.world[3 * k + 1] = rv[k].world.y;
+        pr.world[3 * k + 2] = rv[k].world.z;
+      }
       pr.depth_test = depth_test;
       pr.reversed = reversed;
       pr.stride = size_t(width);

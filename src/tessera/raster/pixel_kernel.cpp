@@ -11,6 +11,64 @@ HWY_BEFORE_NAMESPACE();
 namespace tessera::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+template <class D>
+HWY_INLINE void unitLanes(D d, hn::Vec<D>& x, hn::Vec<D>& y, hn::Vec<D>& z) {
+  const auto l2 = hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z));
+  const auto k =
+      hn::IfThenElseZero(hn::Gt(l2, hn::Zero(d)), hn::Div(hn::Set(d, 1.0f), hn::Sqrt(l2)));
+  x = hn::Mul(x, k), y = hn::Mul(y, k), z = hn::Mul(z, k);
+}
+
+// The light kernel's formula (detail/vertex_kernel.h) for unit normals n at points p.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE void lightLanesImpl(D d, const LightKernelParams& p, V ux, V uy, V uz, V wx, V wy, V wz,
+                               V& o0, V& o1, V& o2) {
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
+  V vx, vy, vz;
+  if (p.perspective) {
+    vx = hn::Sub(hn::Set(d, p.eye[0]), wx), vy = hn::Sub(hn::Set(d, p.eye[1]), wy);
+    vz = hn::Sub(hn::Set(d, p.eye[2]), wz);
+    unitLanes(d, vx, vy, vz);
+  } else {
+    vx = hn::Set(d, -p.view[0]), vy = hn::Set(d, -p.view[1]), vz = hn::Set(d, -p.view[2]);
+  }
+  o0 = hn::Set(d, p.ambient[0] * p.base[0]), o1 = hn::Set(d, p.ambient[1] * p.base[1]);
+  o2 = hn::Set(d, p.ambient[2] * p.base[2]);
+  for (size_t li = 0; li < p.light_count; ++li) {
+    const KernelLight& L = p.lights[li];
+    V lx, ly, lz;
+    if (L.point) {
+      lx = hn::Sub(hn::Set(d, L.pos[0]), wx), ly = hn::Sub(hn::Set(d, L.pos[1]), wy);
+      lz = hn::Sub(hn::Set(d, L.pos[2]), wz);
+      unitLanes(d, lx, ly, lz);
+    } else {
+      lx = hn::Set(d, -L.dir[0]), ly = hn::Set(d, -L.dir[1]), lz = hn::Set(d, -L.dir[2]);
+    }
+    const V nl = hn::Add(hn::Add(hn::Mul(ux, lx), hn::Mul(uy, ly)), hn::Mul(uz, lz));
+    V t0 = hn::Mul(hn::Set(d, p.base[0]), nl), t1 = hn::Mul(hn::Set(d, p.base[1]), nl),
+      t2 = hn::Mul(hn::Set(d, p.base[2]), nl);
+    if (p.specular_on) {
+      V hx = hn::Add(lx, vx), hy = hn::Add(ly, vy), hz = hn::Add(lz, vz);
+      unitLanes(d, hx, hy, hz);
+      const V dd = hn::Add(hn::Add(hn::Mul(ux, hx), hn::Mul(uy, hy)), hn::Mul(uz, hz));
+      const V x = hn::IfThenElseZero(hn::Gt(dd, zero), dd);
+      V rr = one, b = x;
+      for (int k = p.shininess; k > 0; k >>= 1) {
+        if (k & 1) rr = hn::Mul(rr, b);
+        b = hn::Mul(b, b);
+      }
+      const V s = hn::IfThenElseZero(hn::Gt(x, zero), rr);
+      t0 = hn::Add(t0, hn::Mul(hn::Set(d, p.specular[0]), s));
+      t1 = hn::Add(t1, hn::Mul(hn::Set(d, p.specular[1]), s));
+      t2 = hn::Add(t2, hn::Mul(hn::Set(d, p.specular[2]), s));
+    }
+    const auto lit = hn::Gt(nl, zero);
+    o0 = hn::IfThenElse(lit, hn::Add(o0, hn::Mul(t0, hn::Set(d, L.color[0]))), o0);
+    o1 = hn::IfThenElse(lit, hn::Add(o1, hn::Mul(t1, hn::Set(d, L.color[1]))), o1);
+    o2 = hn::IfThenElse(lit, hn::Add(o2, hn::Mul(t2, hn::Set(d, L.color[2]))), o2);
+  }
+}
+
 uint64_t ShadePixelRowSimd(const PixelRow& r) {
   const hn::CappedTag<float, 8> df;
   const hn::RebindToSigned<decltype(df)> di;
@@ -34,6 +92,10 @@ uint64_t ShadePixelRowSimd(const PixelRow& r) {
     const VI b = hn::IfThenElse(hn::RebindMask(di, hn::Ge(v, one)), hn::Set(di, 255), t);
     return hn::BitCast(du, hn::IfThenElseZero(hn::RebindMask(di, hn::Gt(v, zero)), b));
   };
+  auto unit = [&](VF& x, VF& y, VF& z) { unitLanes(df, x, y, z); };
+  auto lightLanes = [&](const LightKernelParams& p, VF ux, VF uy, VF uz, VF wx, VF wy, VF wz,
+                        VF& o0, VF& o1,
+                        VF& o2) { lightLanesImpl(df, p, ux, uy, uz, wx, wy, wz, o0, o1, o2); };
   uint64_t written = 0;
   for (int row = 0; row < r.rows; ++row) {
     // Modular (wrap-around) arithmetic: a step may not fit int32 on its own, but the values
@@ -67,13 +129,28 @@ uint64_t ShadePixelRowSimd(const PixelRow& r) {
       }
       hn::BlendedStore(z, pass, df, dp);
       VF cr, cg, cb;
-      if (r.gouraud) {
+      if (r.gouraud || r.phong) {
         const VF w0 = hn::Mul(l0, iw0), w1 = hn::Mul(l1, iw1), w2 = hn::Mul(l2, iw2);
         const VF iw = hn::Div(one, hn::Add(hn::Add(w0, w1), w2));
         const VF b0 = hn::Mul(w0, iw), b1 = hn::Mul(w1, iw), b2 = hn::Mul(w2, iw);
         cr = hn::Add(hn::Add(hn::Mul(a0r, b0), hn::Mul(a1r, b1)), hn::Mul(a2r, b2));
         cg = hn::Add(hn::Add(hn::Mul(a0g, b0), hn::Mul(a1g, b1)), hn::Mul(a2g, b2));
         cb = hn::Add(hn::Add(hn::Mul(a0b, b0), hn::Mul(a1b, b1)), hn::Mul(a2b, b2));
+        if (r.phong) {
+          const VF px = hn::Add(
+              hn::Add(hn::Mul(hn::Set(df, r.world[0]), b0), hn::Mul(hn::Set(df, r.world[3]), b1)),
+              hn::Mul(hn::Set(df, r.world[6]), b2));
+          const VF py = hn::Add(
+              hn::Add(hn::Mul(hn::Set(df, r.world[1]), b0), hn::Mul(hn::Set(df, r.world[4]), b1)),
+              hn::Mul(hn::Set(df, r.world[7]), b2));
+          const VF pz = hn::Add(
+              hn::Add(hn::Mul(hn::Set(df, r.world[2]), b0), hn::Mul(hn::Set(df, r.world[5]), b1)),
+              hn::Mul(hn::Set(df, r.world[8]), b2));
+          VF nx = cr, ny = cg, nz = cb;
+          unit(nx, ny, nz);
+          if (!r.front) nx = hn::Neg(nx), ny = hn::Neg(ny), nz = hn::Neg(nz);
+          lightLanes(*r.light, nx, ny, nz, px, py, pz, cr, cg, cb);
+        }
       } else {
         cr = hn::Set(df, r.flat[0]), cg = hn::Set(df, r.flat[1]), cb = hn::Set(df, r.flat[2]);
       }

@@ -10,6 +10,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "tessera/raster/detail/vertex_kernel.h"
+
 namespace tessera::detail {
 
 // A rectangle of up to 8 × 8 pixels (one block, clipped): rows × count pixels.
@@ -22,6 +24,13 @@ struct PixelRow {
   float attr[9];  // per vertex r, g, b (Gouraud)
   float flat[3];  // flat colour
   bool gouraud = true;
+  // Phong: attr holds the vertex normals; lit per pixel with the light kernel's formula
+  // (detail/vertex_kernel.h, equal to detail/shading.h's shade()); normal negated for back
+  // faces. Integer shininess ≤ 256 only (the caller keeps other exponents scalar).
+  bool phong = false;
+  bool front = true;
+  float world[9];  // per vertex x, y, z
+  const LightKernelParams* light = nullptr;
   bool depth_test = true;
   bool reversed = false;
   int count = 0;             // pixels per row (1..8)
