@@ -7,6 +7,7 @@
 
 #include <cmath>
 
+#include "tessera/raster/detail/light_lanes-inl.h"
 #include "tessera/raster/detail/vertex_kernel.h"
 
 HWY_BEFORE_NAMESPACE();
@@ -107,12 +108,6 @@ void LightKernelSimd(const LightKernelParams& p, const float* HWY_RESTRICT norma
   const size_t lanes = hn::Lanes(d);
   V r[9];
   for (int i = 0; i < 9; ++i) r[i] = hn::Set(d, p.rot[i]);
-  const V zero = hn::Zero(d), one = hn::Set(d, 1.0f);
-  auto unit = [&](V& x, V& y, V& z) {
-    const V l2 = hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z));
-    const V k = hn::IfThenElseZero(hn::Gt(l2, zero), hn::Div(one, hn::Sqrt(l2)));
-    x = hn::Mul(x, k), y = hn::Mul(y, k), z = hn::Mul(z, k);
-  };
   size_t i = 0;
   for (; i + lanes <= n; i += lanes) {
     V mx, my, mz;
@@ -126,50 +121,9 @@ void LightKernelSimd(const LightKernelParams& p, const float* HWY_RESTRICT norma
     }
     const V wx = hn::LoadU(d, wxp + i), wy = hn::LoadU(d, wyp + i), wz = hn::LoadU(d, wzp + i);
     V ux = nx, uy = ny, uz = nz;
-    unit(ux, uy, uz);
-    V vx, vy, vz;
-    if (p.perspective) {
-      vx = hn::Sub(hn::Set(d, p.eye[0]), wx), vy = hn::Sub(hn::Set(d, p.eye[1]), wy);
-      vz = hn::Sub(hn::Set(d, p.eye[2]), wz);
-      unit(vx, vy, vz);
-    } else {
-      vx = hn::Set(d, -p.view[0]), vy = hn::Set(d, -p.view[1]), vz = hn::Set(d, -p.view[2]);
-    }
-    V o0 = hn::Set(d, p.ambient[0] * p.base[0]), o1 = hn::Set(d, p.ambient[1] * p.base[1]),
-      o2 = hn::Set(d, p.ambient[2] * p.base[2]);
-    for (size_t li = 0; li < p.light_count; ++li) {
-      const KernelLight& L = p.lights[li];
-      V lx, ly, lz;
-      if (L.point) {
-        lx = hn::Sub(hn::Set(d, L.pos[0]), wx), ly = hn::Sub(hn::Set(d, L.pos[1]), wy);
-        lz = hn::Sub(hn::Set(d, L.pos[2]), wz);
-        unit(lx, ly, lz);
-      } else {
-        lx = hn::Set(d, -L.dir[0]), ly = hn::Set(d, -L.dir[1]), lz = hn::Set(d, -L.dir[2]);
-      }
-      const V nl = hn::Add(hn::Add(hn::Mul(ux, lx), hn::Mul(uy, ly)), hn::Mul(uz, lz));
-      V t0 = hn::Mul(hn::Set(d, p.base[0]), nl), t1 = hn::Mul(hn::Set(d, p.base[1]), nl),
-        t2 = hn::Mul(hn::Set(d, p.base[2]), nl);
-      if (p.specular_on) {
-        V hx = hn::Add(lx, vx), hy = hn::Add(ly, vy), hz = hn::Add(lz, vz);
-        unit(hx, hy, hz);
-        const V dd = hn::Add(hn::Add(hn::Mul(ux, hx), hn::Mul(uy, hy)), hn::Mul(uz, hz));
-        const V x = hn::IfThenElseZero(hn::Gt(dd, zero), dd);
-        V rr = one, b = x;
-        for (int k = p.shininess; k > 0; k >>= 1) {
-          if (k & 1) rr = hn::Mul(rr, b);
-          b = hn::Mul(b, b);
-        }
-        const V s = hn::IfThenElseZero(hn::Gt(x, zero), rr);
-        t0 = hn::Add(t0, hn::Mul(hn::Set(d, p.specular[0]), s));
-        t1 = hn::Add(t1, hn::Mul(hn::Set(d, p.specular[1]), s));
-        t2 = hn::Add(t2, hn::Mul(hn::Set(d, p.specular[2]), s));
-      }
-      const auto lit = hn::Gt(nl, zero);
-      o0 = hn::IfThenElse(lit, hn::Add(o0, hn::Mul(t0, hn::Set(d, L.color[0]))), o0);
-      o1 = hn::IfThenElse(lit, hn::Add(o1, hn::Mul(t1, hn::Set(d, L.color[1]))), o1);
-      o2 = hn::IfThenElse(lit, hn::Add(o2, hn::Mul(t2, hn::Set(d, L.color[2]))), o2);
-    }
+    unitLanes(d, ux, uy, uz);
+    V o0, o1, o2;
+    lightLanesImpl(d, p, ux, uy, uz, wx, wy, wz, o0, o1, o2);
     hn::StoreInterleaved3(o0, o1, o2, d, out + 3 * i);
   }
   for (; i < n; ++i) lightKernelScalarOne(p, normals + 3 * i, wxp[i], wyp[i], wzp[i], out + 3 * i);
