@@ -14,6 +14,7 @@
 #include <system_error>
 
 #include "tessera/mesh/io/mesh_io.h"
+#include "tessera/scene/detail/json_parse.h"
 
 namespace tessera {
 namespace {
@@ -444,19 +445,9 @@ class Renderer {
 
 Expected<Drawing2d> parseDrawing2d(std::string_view text, const std::string& name,
                                    const Draw2dLimits& limits) {
-  json doc;
-  try {
-    doc = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    // "[json.exception.parse_error.101] parse error at line 1, column 5: ..." → from "parse".
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    return Status::errorf("{}: invalid JSON: {}", name, what);
-  } catch (const std::exception& e) {  // out_of_range: a number too large for a double
-    std::string what = e.what();
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    return Status::errorf("{}: invalid JSON: {}", name, what);
-  }
+  auto parsed = detail::parseJsonDocument(text, name);
+  if (!parsed) return parsed.status();
+  const json& doc = *parsed;
   try {
     Parser p(name, limits);
     return p.document(doc);

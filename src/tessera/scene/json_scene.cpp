@@ -20,6 +20,7 @@
 #include "tessera/mesh/generators.h"
 #include "tessera/mesh/io/mesh_io.h"
 #include "tessera/mesh/triangulate.h"
+#include "tessera/scene/detail/json_parse.h"
 
 namespace tessera {
 namespace {
@@ -779,17 +780,9 @@ class Builder {
 
 Expected<Scene> loadJsonScene(std::string_view text, const std::string& name,
                               const JsonSceneOptions& options) {
-  json doc;
-  try {
-    doc = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    std::string what = e.what();
-    // "[json.exception.parse_error.101] parse error at line 1, column 5: ..." → from "parse".
-    if (auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    return Status::errorf("{}: invalid JSON: {}", name, what);
-  } catch (const std::exception& e) {
-    return Status::errorf("{}: invalid JSON: {}", name, e.what());
-  }
+  auto parsed = detail::parseJsonDocument(text, name);
+  if (!parsed) return parsed.status();
+  const json& doc = *parsed;
   try {
     Builder b(name, options);
     return b.build(doc);
