@@ -8,6 +8,7 @@
 // 30° about +y and raised 20° (render/framing.h). --repeat K renders K timed frames after 2
 // warm-up frames (the scene loaded once); --json prints the medians and per-stage times.
 // --turntable N writes N frames orbiting the model, OUT_0000.png … (a progress bar on a tty).
+// --scene-camera looks through the scene's first camera node instead.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -47,6 +48,7 @@ struct RenderCliOptions {
   int turntable = 0;
   bool json = false;
   bool no_simd = false;
+  bool scene_camera = false;
 };
 
 Vec3f vec3(const std::vector<float>& v, const char* name) {
@@ -54,6 +56,28 @@ Vec3f vec3(const std::vector<float>& v, const char* name) {
   for (float c : v)
     if (!std::isfinite(c)) throw UsageError{fmt::format("{}: {} is not finite", name, c)};
   return {v[0], v[1], v[2]};
+}
+
+// The first camera node of the scene (pre-order), seeing the image's aspect; --near/--far
+// override its planes.
+Expected<Camera> sceneCamera(const Scene& scene, int width, int height, std::optional<float> near,
+                             std::optional<float> far) {
+  const SceneArrays a = scene.arrays();
+  for (uint32_t s = 0; s < a.size(); ++s) {
+    if (a.kind[s] != NodeKind::kCamera) continue;
+    const CameraNodeParams& p = scene.camera(a.id[s]);
+    auto frame = scene.cameraFrame(a.id[s]);
+    if (!frame) return frame.status();
+    const float n = near.value_or(p.near), f = far.value_or(p.far);
+    if (!(n > 0 && n < f))
+      return Status::errorf("--scene-camera: near {} and far {} need 0 < near < far", n, f);
+    Camera c = Camera::perspective(p.fov_y, float(width) / float(height), n, f);
+    // Screen +x is the camera's right: the unmirrored (left-handed) frame of camera.h.
+    c.setFrame(frame->eye, frame->right, frame->up, frame->direction);
+    c.setImageSize(width, height);
+    return c;
+  }
+  return Status::error("--scene-camera: the scene has no camera node");
 }
 
 double median(std::vector<double> v) {
@@ -94,6 +118,7 @@ int run(const RenderCliOptions& o) {
 
   // The camera (for frame k of a turntable).
   auto cameraFor = [&](int frame) -> Expected<Camera> {
+    if (o.scene_camera) return sceneCamera(scene, width, height, o.near, o.far);
     if (!o.eye.empty()) {
       const Vec3f up = o.up.empty() ? Vec3f{0, 1, 0} : vec3(o.up, "--up");
       return cameraFromLookAt(vec3(o.eye, "--eye"), vec3(o.target, "--target"), up, o.fovy, width,
@@ -241,6 +266,10 @@ Action addRender(CLI::App& app) {
       ->check(CLI::Range(1, 100000));
   sub->add_flag("--json", o->json, "Print timings and counts as JSON");
   sub->add_flag("--no-simd", o->no_simd, "Use the scalar raster path (same image)");
+  sub->add_flag("--scene-camera", o->scene_camera,
+                "Look through the scene's first camera node (JSON \"camera\", glTF cameras)")
+      ->excludes("--eye")
+      ->excludes("--turntable");
   return [o] { return run(*o); };
 }
 

@@ -46,3 +46,9 @@ check render-eye-alone 2 "$bin" render -o "$tmp/x.png" --eye 1,2,3
 check render-eye-is-target 1 "$bin" render -o "$tmp/x.png" --eye 1,2,3 --target 1,2,3
 check render-bad-background 2 "$bin" render -o "$tmp/x.png" --background 0,0,300
 check render-unwritable 1 "$bin" render -o "/nonexistent-dir/x.png" --size 16x16
+# --scene-camera: the JSON scene's camera; none in the default scene; not with --eye.
+check render-scene-camera 0 "$bin" render "$(dirname "$0")/../../examples/scenes/mesh_file.json" \
+  --scene-camera -o "$tmp/sc.png" --size 96x54
+check render-scene-camera-none 1 "$bin" render --scene-camera -o "$tmp/sc.png" --size 32x32
+expect_grep render-scene-camera-none-why "$tmp/err" "no camera node"
+check render-scene-camera-eye 2 "$bin" render --scene-camera --eye 1,1,1 --target 0,0,0 -o "$tmp/sc.png"
