@@ -675,6 +675,8 @@ struct Rasterizer::Impl {
       for (int k = 0; k < 3; ++k) {
         pr.step[k] = int32_t(-dy[k] * kOne);  // exact when the block fits (checked per block)
         pr.row_step[k] = int32_t(dx[k] * kOne);
+        pr.step64[k] = -dy[k] * kOne;
+        pr.row_step64[k] = dx[k] * kOne;
         pr.bias[k] = int32_t(bias[k]);
         pr.z[k] = rv[k].z;
         pr.iw[k] = rv[k].iw;
@@ -811,8 +813,12 @@ struct Rasterizer::Impl {
         if (reject) continue;
         // The whole block through the SIMD kernel when every edge value in it fits int32
         // (extremes at the corners: lo and hi above).
-        if (row_simd && block_fits) {
-          for (int k = 0; k < 3; ++k) pr.e[k] = int32_t(ec[k]);
+        if (row_simd) {
+          pr.wide = !block_fits;
+          for (int k = 0; k < 3; ++k) {
+            pr.e[k] = int32_t(ec[k]);
+            pr.e64[k] = ec[k];
+          }
           pr.count = cx1 - cx0 + 1;
           pr.rows = cy1 - cy0 + 1;
           const size_t first = size_t(cy0) * size_t(width) + size_t(cx0);

@@ -52,16 +52,38 @@ uint64_t ShadePixelRowSimd(const PixelRow& r) {
     uint32_t* color_row = reinterpret_cast<uint32_t*>(r.color) + size_t(row) * r.stride;
     for (int x0 = 0; x0 < r.count; x0 += lanes) {
       const auto valid = hn::FirstN(di, size_t(r.count - x0));
-      const VI lane = hn::Add(hn::Iota(di, 0), hn::Set(di, x0));
-      const VI e0 = hn::Add(hn::Set(di, re0), hn::Mul(lane, s0));
-      const VI e1 = hn::Add(hn::Set(di, re1), hn::Mul(lane, s1));
-      const VI e2 = hn::Add(hn::Set(di, re2), hn::Mul(lane, s2));
-      const auto inside = hn::And(
-          valid, hn::And(hn::Gt(e0, minus1), hn::And(hn::Gt(e1, minus1), hn::Gt(e2, minus1))));
-      if (hn::AllFalse(di, inside)) continue;
-      const VF l0 = hn::Mul(hn::ConvertTo(df, hn::Sub(e0, b0i)), inv_area);
-      const VF l1 = hn::Mul(hn::ConvertTo(df, hn::Sub(e1, b1i)), inv_area);
-      const VF l2 = hn::Mul(hn::ConvertTo(df, hn::Sub(e2, b2i)), inv_area);
+      VF l0, l1, l2;
+      hn::Mask<decltype(di)> inside;
+      if (!r.wide) {
+        const VI lane = hn::Add(hn::Iota(di, 0), hn::Set(di, x0));
+        const VI e0 = hn::Add(hn::Set(di, re0), hn::Mul(lane, s0));
+        const VI e1 = hn::Add(hn::Set(di, re1), hn::Mul(lane, s1));
+        const VI e2 = hn::Add(hn::Set(di, re2), hn::Mul(lane, s2));
+        inside = hn::And(
+            valid, hn::And(hn::Gt(e0, minus1), hn::And(hn::Gt(e1, minus1), hn::Gt(e2, minus1))));
+        if (hn::AllFalse(di, inside)) continue;
+        l0 = hn::Mul(hn::ConvertTo(df, hn::Sub(e0, b0i)), inv_area);
+        l1 = hn::Mul(hn::ConvertTo(df, hn::Sub(e1, b1i)), inv_area);
+        l2 = hn::Mul(hn::ConvertTo(df, hn::Sub(e2, b2i)), inv_area);
+      } else {
+        // Edge values beyond int32 (big triangles): exact int64 per pixel, as the scalar
+        // loop computes them, then the same float conversion; the rest stays in lanes.
+        alignas(32) float f0[8], f1[8], f2[8];
+        alignas(32) int32_t in[8];
+        for (int i = 0; i < lanes; ++i) {
+          const int64_t x = x0 + i;
+          const int64_t g0 = r.e64[0] + row * r.row_step64[0] + x * r.step64[0];
+          const int64_t g1 = r.e64[1] + row * r.row_step64[1] + x * r.step64[1];
+          const int64_t g2 = r.e64[2] + row * r.row_step64[2] + x * r.step64[2];
+          in[i] = (x0 + i < r.count && g0 >= 0 && g1 >= 0 && g2 >= 0) ? -1 : 0;
+          f0[i] = float(g0 - r.bias[0]) * r.inv_area;
+          f1[i] = float(g1 - r.bias[1]) * r.inv_area;
+          f2[i] = float(g2 - r.bias[2]) * r.inv_area;
+        }
+        inside = hn::Ne(hn::Load(di, in), hn::Zero(di));
+        if (hn::AllFalse(di, inside)) continue;
+        l0 = hn::Load(df, f0), l1 = hn::Load(df, f1), l2 = hn::Load(df, f2);
+      }
       const VF z = hn::Add(hn::Add(hn::Mul(z0, l0), hn::Mul(z1, l1)), hn::Mul(z2, l2));
       auto pass = hn::RebindMask(df, inside);
       float* dp = depth_row + x0;

@@ -19,6 +19,9 @@ struct PixelRow {
   // Edge values at the first pixel, bias included, and their steps per pixel in x and y; the
   // caller guarantees every value over the rectangle fits int32 (it checks the corners).
   int32_t e[3], step[3], row_step[3], bias[3];
+  // wide: the values do not fit int32; e64/step64/row_step64 hold them (bias included).
+  bool wide = false;
+  int64_t e64[3], step64[3], row_step64[3];
   float inv_area;
   float z[3], iw[3];
   float attr[9];  // per vertex r, g, b (Gouraud)
