@@ -169,5 +169,41 @@ TEST(GltfImport, BadCameraNamesItAndTheFile) {
   EXPECT_NE(s.error().find("camera 0"), std::string::npos) << s.error();
 }
 
+// A base colour texture named by URI is read through the resource loader, decoded and attached
+// to the material; a missing one is an error naming it.
+TEST(GltfImport, ImportsBaseColourTexturesByUri) {
+  Image img(2, 2, 3);
+  for (size_t i = 0; i < img.pixels.size(); ++i) img.pixels[i] = uint8_t(40 * i);
+  const std::vector<uint8_t> png = encodePng(img);
+  std::string gltf = kGltf;
+  const std::string mat =
+      R"("materials": [{"pbrMetallicRoughness": {"baseColorFactor": [1, 0, 0, 1]}}])";
+  const size_t at = gltf.find(mat);
+  ASSERT_NE(at, std::string::npos);
+  gltf.replace(at, mat.size(),
+               R"("materials": [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}}],
+                  "textures": [{"source": 0}], "images": [{"uri": "tex.png"}])");
+  GltfImportOptions options;
+  std::vector<std::string> asked;
+  options.read.load_resource = [&](const std::string& uri) -> Expected<std::vector<uint8_t>> {
+    asked.push_back(uri);
+    if (uri == "tex.png") return png;
+    return Status::error("no such file");
+  };
+  auto s = importGltf(bytes(gltf), "t.gltf", options);
+  ASSERT_TRUE(s.hasValue()) << s.error();
+  EXPECT_EQ(asked, std::vector<std::string>{"tex.png"});  // decoded once for every instance
+  ASSERT_EQ(s->textureCount(), 1u);
+  EXPECT_EQ(s->texture(TextureHandle{0}), img);
+  EXPECT_EQ(s->material(MaterialHandle{0}).texture.index, 0u);
+
+  const size_t u = gltf.find("tex.png");
+  gltf.replace(u, 7, "gone.png");
+  auto bad = importGltf(bytes(gltf), "t.gltf", options);
+  ASSERT_FALSE(bad.hasValue());
+  EXPECT_NE(bad.error().find("gone.png"), std::string::npos) << bad.error();
+  EXPECT_NE(bad.error().find("t.gltf"), std::string::npos) << bad.error();
+}
+
 }  // namespace
 }  // namespace tessera

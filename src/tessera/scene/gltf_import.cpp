@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "tessera/core/image.h"
 #include "tessera/core/quat.h"
 #include "tessera/mesh/triangulate.h"
 
@@ -124,9 +125,27 @@ Expected<Scene> importDocument(const io::MeshDocument& doc, const std::string& n
                                const GltfImportOptions& options) {
   Scene scene;
   std::vector<MaterialHandle> materials;
+  std::map<std::string, TextureHandle> textures;  // by URI: one decode per image file
   for (const auto& m : doc.materials) {
     Material mat;
     mat.base_color = m.base_color;
+    // Base colour textures named by a file URI, read through the document's resource loader
+    // (beside the .gltf for importGltfFile). Images embedded in buffers or data: URIs are
+    // not decoded (the material keeps its base colour).
+    const std::string& uri = m.base_color_texture;
+    if (!uri.empty() && uri.rfind("data:", 0) != 0 && options.read.load_resource) {
+      auto it = textures.find(uri);
+      if (it == textures.end()) {
+        auto bytes = options.read.load_resource(uri);
+        if (!bytes)
+          return Status::errorf("{}: material \"{}\": texture \"{}\": {}", name, m.name, uri,
+                                bytes.error());
+        auto image = decodeImage(bytes->data(), bytes->size(), uri);
+        if (!image) return Status::errorf("{}: material \"{}\": {}", name, m.name, image.error());
+        it = textures.emplace(uri, scene.addTexture(std::move(*image))).first;
+      }
+      mat.texture = it->second;
+    }
     auto h = scene.addMaterial(mat);
     if (!h) return Status::errorf("{}: material \"{}\": {}", name, m.name, h.error());
     materials.push_back(*h);
@@ -228,6 +247,7 @@ Expected<Scene> importGltf(std::span<const uint8_t> data, const std::string& nam
 }
 
 Expected<Scene> importGltfFile(const std::string& path, GltfImportOptions options) {
+  options.read = io::withLoaderBeside(path, options.read);
   auto doc = io::readGltfFile(path, options.read);
   if (!doc) return doc.status();
   return importDocument(*doc, path, options);

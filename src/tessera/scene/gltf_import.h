@@ -25,7 +25,10 @@
 // the viewport), znear, and zfar (1e6·znear when the file gives an infinite far plane). A
 // non-similarity residual of the node does not apply to its camera. Orthographic cameras are
 // skipped (camera nodes are perspective; the renderer takes an orthographic Camera directly).
-// Textures are not decoded here (the mesh reader keeps their URIs).
+// Textures: a material's base colour texture named by a file URI is read through
+// options.read.load_resource (beside the file for importGltfFile), decoded (PNG/JPEG) and
+// attached to the material; an unreadable one is an error naming it. Images embedded in
+// buffers and data: URIs are not decoded (the material keeps its base colour).
 #pragma once
 
 #include <cstdint>
