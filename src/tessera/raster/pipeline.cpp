@@ -670,35 +670,6 @@ struct Rasterizer::Impl {
     const bool row_simd =
         options->simd && !wire && !counts && !textured &&
         (t.shading == Shading::kGouraud || t.shading == Shading::kFlat || phong_simd);
-    detail::PixelRow pr;
-    if (row_simd) {
-      for (int k = 0; k < 3; ++k) {
-        pr.step[k] = int32_t(-dy[k] * kOne);  // exact when the block fits (checked per block)
-        pr.row_step[k] = int32_t(dx[k] * kOne);
-        pr.step64[k] = -dy[k] * kOne;
-        pr.row_step64[k] = dx[k] * kOne;
-        pr.bias[k] = int32_t(bias[k]);
-        pr.z[k] = rv[k].z;
-        pr.iw[k] = rv[k].iw;
-        pr.attr[3 * k] = rv[k].attr.x;
-        pr.attr[3 * k + 1] = rv[k].attr.y;
-        pr.attr[3 * k + 2] = rv[k].attr.z;
-      }
-      pr.inv_area = inv_area;
-      pr.flat[0] = flat_color.x, pr.flat[1] = flat_color.y, pr.flat[2] = flat_color.z;
-      pr.gouraud = t.shading == Shading::kGouraud;
-      pr.phong = phong_simd;
-      pr.front = t.front;
-      pr.light = &call_light[t.call];
-      for (int k = 0; k < 3; ++k) {
-        pr.world[3 * k] = rv[k].world.x;
-        pr.world[3 * k + 1] = rv[k].world.y;
-        pr.world[3 * k + 2] = rv[k].world.z;
-      }
-      pr.depth_test = depth_test;
-      pr.reversed = reversed;
-      pr.stride = size_t(width);
-    }
     constexpr int64_t kBlockLimit = int64_t(1) << 31;
 
     // One pixel whose centre the triangle covers (e: the biased edge values there): the scalar
@@ -788,6 +759,36 @@ struct Rasterizer::Impl {
           if (e[0] >= 0 && e[1] >= 0 && e[2] >= 0) shadePixel(x, y, e);
         }
       return;
+    }
+    // The SIMD kernel's per-triangle values (set up only for boxes that reach it).
+    detail::PixelRow pr;
+    if (row_simd) {
+      for (int k = 0; k < 3; ++k) {
+        pr.step[k] = int32_t(-dy[k] * kOne);  // exact when the block fits (checked per block)
+        pr.row_step[k] = int32_t(dx[k] * kOne);
+        pr.step64[k] = -dy[k] * kOne;
+        pr.row_step64[k] = dx[k] * kOne;
+        pr.bias[k] = int32_t(bias[k]);
+        pr.z[k] = rv[k].z;
+        pr.iw[k] = rv[k].iw;
+        pr.attr[3 * k] = rv[k].attr.x;
+        pr.attr[3 * k + 1] = rv[k].attr.y;
+        pr.attr[3 * k + 2] = rv[k].attr.z;
+      }
+      pr.inv_area = inv_area;
+      pr.flat[0] = flat_color.x, pr.flat[1] = flat_color.y, pr.flat[2] = flat_color.z;
+      pr.gouraud = t.shading == Shading::kGouraud;
+      pr.phong = phong_simd;
+      pr.front = t.front;
+      pr.light = &call_light[t.call];
+      for (int k = 0; k < 3; ++k) {
+        pr.world[3 * k] = rv[k].world.x;
+        pr.world[3 * k + 1] = rv[k].world.y;
+        pr.world[3 * k + 2] = rv[k].world.z;
+      }
+      pr.depth_test = depth_test;
+      pr.reversed = reversed;
+      pr.stride = size_t(width);
     }
 
     // Blocks of kBlockSize² pixels aligned to the image grid.
