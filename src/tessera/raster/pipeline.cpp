@@ -77,11 +77,6 @@ struct Chunk {
   RasterStats stats;
 };
 
-// Fixed-point snap of a pixel-space float (|v| < 2^15 by the guard band).
-inline int32_t snap(float v) {
-  return int32_t(std::floor(v * float(kOne) + 0.5f));
-}
-
 // Signed distance of a clip-space point to clip plane k (≥ 0 inside): near, far, then the four
 // guard-band sides.
 float planeDistance(int k, const Vec4f& c, float gx, float gy) {
@@ -213,12 +208,9 @@ struct Rasterizer::Impl {
     return s;
   }
 
-  void project(const Vec4f& c, int32_t& fx, int32_t& fy, float& zs, float& iw_out) const {
-    const float iw = 1.0f / c.w;
-    fx = snap((c.x * iw + 1.0f) * (0.5f * float(width)));
-    fy = snap((1.0f - c.y * iw) * (0.5f * float(height)));
-    zs = c.z * iw;
-    iw_out = perspective ? iw : 1.0f;
+  void project(const Vec4f& c, int32_t& fx, int32_t& fy, float& zs, float& iw) const {
+    detail::projectClip(c.x, c.y, c.z, c.w, 0.5f * float(width), 0.5f * float(height), perspective,
+                        fx, fy, zs, iw);
   }
 
   // --- 1. vertex stage ---
@@ -270,13 +262,13 @@ struct Rasterizer::Impl {
       const RasterMaterial& mat = call.material;
       const bool specular_on =
           mat.shininess > 0 && (mat.specular.x > 0 || mat.specular.y > 0 || mat.specular.z > 0);
-      const bool kernel_lighting = lit && (!specular_on ||
-                                           (mat.shininess == float(int(mat.shininess)) &&
-                                            mat.shininess <= 256 && shading == Shading::kGouraud) ||
-                                           shading == Shading::kPhong);
-      call_phong_simd[c] =
-          kernel_lighting && shading == Shading::kPhong &&
-          (!specular_on || (mat.shininess == float(int(mat.shininess)) && mat.shininess <= 256));
+      // The kernels raise to integer exponents ≤ 256 only (range test first: int(x) of a huge
+      // float is undefined); Phong's vertex pass only rotates normals, so it always qualifies.
+      const bool integer_power =
+          specular_on && mat.shininess <= 256 && mat.shininess == float(int(mat.shininess));
+      const bool kernel_power = !specular_on || integer_power;
+      const bool kernel_lighting = lit && (shading == Shading::kPhong || kernel_power);
+      call_phong_simd[c] = shading == Shading::kPhong && lit && kernel_power;
       if (kernel_lighting) {
         std::copy(kp.rot, kp.rot + 9, lp.rot);
         lp.shade = shading == Shading::kGouraud;
@@ -406,14 +398,8 @@ struct Rasterizer::Impl {
       ++ch.stats.triangles_culled;
       return;
     }
-    // Pixel bounding box: pixel i is a candidate when its centre i + ½ lies in [min, max].
-    const int32_t xmin = std::min({x[0], x[1], x[2]}), xmax = std::max({x[0], x[1], x[2]});
-    const int32_t ymin = std::min({y[0], y[1], y[2]}), ymax = std::max({y[0], y[1], y[2]});
-    // floor((v − ½)/1) in pixels; arithmetic shift is floor division by 2^kSubpixelBits.
-    const int32_t px0 = std::max(0, ((xmin - int32_t(kHalf) - 1) >> kSubpixelBits) + 1);
-    const int32_t px1 = std::min(width - 1, (xmax - int32_t(kHalf)) >> kSubpixelBits);
-    const int32_t py0 = std::max(0, ((ymin - int32_t(kHalf) - 1) >> kSubpixelBits) + 1);
-    const int32_t py1 = std::min(height - 1, (ymax - int32_t(kHalf)) >> kSubpixelBits);
+    int32_t px0, px1, py0, py1;
+    detail::pixelBox(x, y, width, height, px0, px1, py0, py1);
     if (px0 > px1 || py0 > py1) {
       ++ch.stats.triangles_degenerate;  // covers no pixel centre
       return;

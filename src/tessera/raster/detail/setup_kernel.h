@@ -31,6 +31,19 @@ struct SetupKernelParams {
   int32_t width = 1, height = 1;
 };
 
+// Pixel bounding box of a triangle in fixed point (8 subpixel bits): pixel i is a candidate
+// when its centre i + ½ lies in [min, max], i.e. i from ⌊(min − ½ − 1/256)⌋ + 1 to ⌊max − ½⌋
+// (arithmetic shift = floor division), clamped to the image. Empty when x0 > x1 or y0 > y1.
+inline void pixelBox(const int32_t x[3], const int32_t y[3], int32_t width, int32_t height,
+                     int32_t& x0, int32_t& x1, int32_t& y0, int32_t& y1) {
+  const int32_t xmin = std::min({x[0], x[1], x[2]}), xmax = std::max({x[0], x[1], x[2]});
+  const int32_t ymin = std::min({y[0], y[1], y[2]}), ymax = std::max({y[0], y[1], y[2]});
+  x0 = std::max(0, ((xmin - 129) >> 8) + 1);
+  x1 = std::min(width - 1, (xmax - 128) >> 8);
+  y0 = std::max(0, ((ymin - 129) >> 8) + 1);
+  y1 = std::min(height - 1, (ymax - 128) >> 8);
+}
+
 inline int32_t classifyTriangleScalar(const SetupKernelParams& p, const uint32_t* idx) {
   if (idx[0] >= p.vertex_count || idx[1] >= p.vertex_count || idx[2] >= p.vertex_count)
     return kTriKeep;  // the scalar set-up reports it
@@ -45,12 +58,9 @@ inline int32_t classifyTriangleScalar(const SetupKernelParams& p, const uint32_t
   if (area == 0) return kTriDegenerate;
   const bool front = (area < 0) == p.front_ccw;
   if ((p.cull == 1 && !front) || (p.cull == 2 && front)) return kTriCulled;
-  const int32_t xmin = std::min({a[0], b[0], c[0]}), xmax = std::max({a[0], b[0], c[0]});
-  const int32_t ymin = std::min({a[1], b[1], c[1]}), ymax = std::max({a[1], b[1], c[1]});
-  const int32_t px0 = std::max(0, ((xmin - 129) >> 8) + 1);
-  const int32_t px1 = std::min(p.width - 1, (xmax - 128) >> 8);
-  const int32_t py0 = std::max(0, ((ymin - 129) >> 8) + 1);
-  const int32_t py1 = std::min(p.height - 1, (ymax - 128) >> 8);
+  const int32_t xs[3] = {a[0], b[0], c[0]}, ys[3] = {a[1], b[1], c[1]};
+  int32_t px0, px1, py0, py1;
+  pixelBox(xs, ys, p.width, p.height, px0, px1, py0, py1);
   if (px0 > px1 || py0 > py1) return kTriDegenerate;
   return kTriKeep;
 }

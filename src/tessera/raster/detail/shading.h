@@ -11,6 +11,7 @@
 #include <span>
 
 #include "tessera/core/vec.h"
+#include "tessera/raster/detail/vertex_kernel.h"
 #include "tessera/raster/pipeline.h"
 
 namespace tessera {
@@ -35,19 +36,11 @@ inline float dot3(const Vec3f& a, const Vec3f& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 
-// x^e for x in [0, 1], e ≥ 0; std::pow is correctly rounded enough and the same everywhere
-// glibc runs, but it is slow: repeated squaring for integer exponents, pow otherwise.
+// x^e for x in [0, 1], e ≥ 0: integer exponents up to 256 by repeated squaring (the kernels'
+// function, so both paths agree), std::pow otherwise.
 inline float specularPower(float x, float e) {
   if (x <= 0) return 0;
-  const int ie = int(e);
-  if (float(ie) == e && ie <= 256) {
-    float r = 1, b = x;
-    for (int k = ie; k > 0; k >>= 1) {
-      if (k & 1) r *= b;
-      b *= b;
-    }
-    return r;
-  }
+  if (e >= 0 && e <= 256 && float(int(e)) == e) return detail::kernelSpecularPower(x, int(e));
   return std::pow(x, e);
 }
 

@@ -50,6 +50,19 @@ struct VertexKernelOut {
   uint32_t* code;
 };
 
+// Clip position → fixed-point screen position (8 subpixel bits), z′ and 1/w (1 when not
+// perspective): the projection of the vertex stage, also used for vertices made by clipping.
+inline void projectClip(float cx, float cy, float cz, float cw, float half_w, float half_h,
+                        bool perspective, int32_t& fx, int32_t& fy, float& zs, float& iw_out) {
+  const float iw = 1.0f / cw;
+  const float sx = (cx * iw + 1.0f) * half_w;
+  const float sy = (1.0f - cy * iw) * half_h;
+  fx = int32_t(std::floor(sx * 256.0f + 0.5f));
+  fy = int32_t(std::floor(sy * 256.0f + 0.5f));
+  zs = cz * iw;
+  iw_out = perspective ? iw : 1.0f;
+}
+
 // One vertex by the scalar reference (the SIMD kernel's tail uses it too).
 inline void vertexKernelScalarOne(const VertexKernelParams& p, const float* pos,
                                   const VertexKernelOut& o) {
@@ -83,13 +96,7 @@ inline void vertexKernelScalarOne(const VertexKernelParams& p, const float* pos,
     *o.zs = *o.iw = 0;
     return;
   }
-  const float iw = 1.0f / cw;
-  const float sx = (cx * iw + 1.0f) * p.half_w;
-  const float sy = (1.0f - cy * iw) * p.half_h;
-  *o.fx = int32_t(std::floor(sx * 256.0f + 0.5f));
-  *o.fy = int32_t(std::floor(sy * 256.0f + 0.5f));
-  *o.zs = cz * iw;
-  *o.iw = p.perspective ? iw : 1.0f;
+  projectClip(cx, cy, cz, cw, p.half_w, p.half_h, p.perspective, *o.fx, *o.fy, *o.zs, *o.iw);
 }
 
 // Per-vertex lighting (Gouraud) or the world normal (Phong), after the transform kernel:
@@ -115,6 +122,8 @@ struct LightKernelParams {
   bool perspective = true;
 };
 
+// x^e for an integer exponent e ≥ 0 by repeated squaring (0 for x ≤ 0): shared by the kernels
+// and detail/shading.h, so every path raises the same way.
 inline float kernelSpecularPower(float x, int e) {
   float r = 1, b = x;
   for (int k = e; k > 0; k >>= 1) {
