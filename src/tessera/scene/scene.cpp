@@ -52,6 +52,20 @@ const char* kindName(NodeKind k) {
   return "?";
 }
 
+// The first slot in [s, end) whose flag byte is non-zero, or end: eight bytes at a time (the
+// flags use the low 3 bits), so clean stretches of the arrays cost almost nothing.
+uint32_t nextFlagged(const uint8_t* d, uint32_t s, uint32_t end) {
+  while (s + 8 <= end) {
+    uint64_t word;
+    std::memcpy(&word, d + s, 8);
+    const uint64_t nonzero = (word | word >> 1 | word >> 2) & 0x0101010101010101ull;
+    if (nonzero != 0) return s + uint32_t(__builtin_ctzll(nonzero)) / 8;
+    s += 8;
+  }
+  while (s < end && d[s] == 0) ++s;
+  return s;
+}
+
 // Straight-line code: setLocal runs it per call and the generic Vec3 helpers were a fifth of
 // the dirty-update benchmark (perf). Any non-finite value makes `poison` NaN (x·0 is NaN for
 // ±inf and NaN), so the common case is one branch.
@@ -459,15 +473,7 @@ struct Scene::Impl {
   uint32_t pendingBounds(uint32_t lo, uint32_t hi) {
     uint8_t* d = dirty.data();
     pending.clear();
-    for (uint32_t k = lo; k <= hi; ++k) {
-      if ((k & 7) == 0 && k + 8 <= hi + 1) {
-        uint64_t word;
-        std::memcpy(&word, d + k, 8);
-        if (word == 0) {
-          k += 7;
-          continue;
-        }
-      }
+    for (uint32_t k = nextFlagged(d, lo, hi + 1); k <= hi; k = nextFlagged(d, k + 1, hi + 1)) {
       if (d[k] & kPending) {
         d[k] = 0;
         pending.push_back(k);
@@ -521,18 +527,7 @@ struct Scene::Impl {
     };
     // Forward: transforms down, from each update root over its whole slot range.
     uint32_t s = 0;
-    while (s < n) {
-      if (s + 8 <= n) {
-        // Jump to the first non-zero flag byte of the next eight (flags use the low 3 bits).
-        uint64_t word;
-        std::memcpy(&word, d + s, 8);
-        const uint64_t nonzero = (word | word >> 1 | word >> 2) & 0x0101010101010101ull;
-        if (nonzero == 0) {
-          s += 8;
-          continue;
-        }
-        s += uint32_t(__builtin_ctzll(nonzero)) / 8;
-      }
+    while ((s = nextFlagged(d, s, n)) < n) {
       const uint8_t f = d[s];
       if ((f & kDirtyTransform) && subtree_size[s] == 1) {
         // A dirty leaf whose parent is clean: deferred to the prefetching loop below (its
