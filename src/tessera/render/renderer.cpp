@@ -6,7 +6,6 @@
 #include <chrono>
 
 #include "tessera/scene/state_sort.h"
-#include "tessera/visibility/frustum_cull.h"
 
 namespace tessera {
 
@@ -73,7 +72,7 @@ Status Renderer::render(Scene& scene, const Camera& camera, const RenderOptions&
 
   t0 = Clock::now();
   const SceneArrays arrays = scene.arrays();
-  VisibleSet visible;
+  VisibleSet& visible = visible_;
   cullFrustum(arrays, camera.frustum(), visible);
   fs.nodes = uint32_t(arrays.size());
   fs.nodes_visited = visible.stats.nodes_visited;

@@ -11,6 +11,7 @@
 #include "tessera/raster/pipeline.h"
 #include "tessera/scene/camera.h"
 #include "tessera/scene/scene.h"
+#include "tessera/visibility/frustum_cull.h"
 
 namespace tessera {
 
@@ -56,6 +57,7 @@ class Renderer {
   std::vector<DrawCall> calls_;
   std::vector<RasterLight> lights_;
   std::vector<CachedTexture> textures_;
+  VisibleSet visible_;  // reused: the cull allocates nothing once it has grown
 };
 
 }  // namespace tessera
