@@ -1,8 +1,8 @@
-// Per-target Highway code shared by the light kernel (vertex_kernel.cpp) and the pixel kernel
-// (pixel_kernel.cpp): normalizing lanes of vectors, and the lighting formula of
-// detail/vertex_kernel.h (equal to detail/shading.h's shade()) for lanes of unit normals.
-// Included once per target by each of those files (Highway's -inl.h convention: the guard
-// toggles with HWY_TARGET_TOGGLE).
+// Seed 004 "Shading" (Blinn–Phong per vertex and per pixel). Per-target Highway code shared by the
+// light kernel (vertex_kernel.cpp) and the pixel kernel (pixel_kernel.cpp): normalizing lanes of
+// vectors, and the lighting formula of detail/vertex_kernel.h (equal to detail/shading.h's shade())
+// for lanes of unit normals. Included once per target by each of those files (Highway's -inl.h
+// convention: the guard toggles with HWY_TARGET_TOGGLE).
 #if defined(TESSERA_RASTER_LIGHT_LANES_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef TESSERA_RASTER_LIGHT_LANES_INL_H_
 #undef TESSERA_RASTER_LIGHT_LANES_INL_H_
