@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -43,6 +44,8 @@ using detail::kNeedsClip;
 using detail::kOutFar;
 using detail::kOutNear;
 using detail::kOutVolume;
+constexpr uint32_t kOutSides =
+    detail::kOutLeft | detail::kOutRight | detail::kOutBottom | detail::kOutTop;
 
 // A vertex for clipping: clip position and the attributes clipping interpolates. Vertices made
 // by clipping are kept in this form (with their projection) in their chunk.
@@ -144,22 +147,24 @@ struct alignas(32) RasterVertex {
 static_assert(sizeof(RasterVertex) == 32);
 
 // Per-vertex results of the vertex stage. The set-up reads only the screen positions and
-// outcodes (12 bytes a vertex), the raster stage the records, clipping the clip positions.
-struct ScreenVertex {
-  int32_t fx, fy;  // fixed-point screen position (valid without kNeedsClip)
-  uint32_t code;   // outcode
+// outcodes (8 + 4 bytes a vertex), which the position pass writes for every vertex; the raster
+// stage reads the records, which the attribute pass writes only for the vertices of binned
+// triangles (`used`, marked by the set-up). Dense meshes bin a small part of their vertices,
+// and the stage is bound by the bytes it writes.
+struct alignas(8) ScreenXY {
+  int32_t x, y;  // fixed point; kScreenSentinel when the outcode has kNeedsClip or kInvalid
 };
 struct VertexArrays {
-  std::vector<ScreenVertex> screen;
+  std::vector<ScreenXY> xy;
+  std::vector<uint32_t> code;  // outcode (side bits from xy: detail::screenSideCode)
   std::vector<RasterVertex> rv;
-  std::vector<Vec4f> clip;
-  std::vector<Vec2f> uv;  // textured calls only
+  std::vector<uint8_t> used;  // 1: a binned triangle reads the record (cleared by the pass)
 
   void resize(size_t n) {
-    screen.resize(n);
+    xy.resize(n);
+    code.resize(n);
     rv.resize(n);
-    clip.resize(n);
-    uv.resize(n);
+    used.resize(n, 0);
   }
 };
 
@@ -186,6 +191,8 @@ struct Rasterizer::Impl {
   std::vector<detail::LightKernelParams> call_light;
   std::vector<std::vector<detail::KernelLight>> call_kernel_lights;
   std::vector<uint8_t> call_phong_simd;
+  std::vector<detail::VertexKernelParams> call_kp;
+  std::vector<uint8_t> call_kernel_lighting;  // lit by the light kernel (else shade())
   VertexArrays verts;
   std::vector<Chunk> chunks;
 
@@ -213,8 +220,8 @@ struct Rasterizer::Impl {
                         fx, fy, zs, iw);
   }
 
-  // --- 1. vertex stage ---
-  void vertexStage() {
+  // --- 1. vertex stage: positions for every vertex, then (after set-up) attributes ---
+  void positionStage() {
     const size_t n_calls = calls.size();
     vertex_base.assign(n_calls + 1, 0);
     call_shading.resize(n_calls);
@@ -222,6 +229,8 @@ struct Rasterizer::Impl {
     call_light.resize(n_calls);
     call_kernel_lights.resize(n_calls);
     call_phong_simd.assign(n_calls, 0);
+    call_kp.resize(n_calls);
+    call_kernel_lighting.assign(n_calls, 0);
     for (size_t c = 0; c < n_calls; ++c) {
       const TriangleMesh& m = *calls[c].mesh;
       vertex_base[c + 1] = vertex_base[c] + m.positions.size();
@@ -234,7 +243,7 @@ struct Rasterizer::Impl {
       const DrawCall& call = calls[c];
       const TriangleMesh& m = *call.mesh;
       const Mat4f mvp = view_projection * call.world.toMatrix();
-      detail::VertexKernelParams kp;
+      detail::VertexKernelParams& kp = call_kp[c];
       for (int r = 0; r < 4; ++r)
         for (int k = 0; k < 4; ++k) kp.mvp[4 * r + k] = mvp[r][k];
       for (int r = 0; r < 3; ++r)
@@ -249,7 +258,6 @@ struct Rasterizer::Impl {
       kp.half_h = 0.5f * float(height);
       kp.perspective = perspective;
       const Shading shading = call_shading[c];
-      const bool textured = call_textured[c];
       const ShadeContext sc = shadeContext(call);
       const size_t base = vertex_base[c];
       const float* positions = &m.positions.data()->x;
@@ -269,6 +277,7 @@ struct Rasterizer::Impl {
       const bool kernel_power = !specular_on || integer_power;
       const bool kernel_lighting = lit && (shading == Shading::kPhong || kernel_power);
       call_phong_simd[c] = shading == Shading::kPhong && lit && kernel_power;
+      call_kernel_lighting[c] = kernel_lighting;
       if (kernel_lighting) {
         std::copy(kp.rot, kp.rot + 9, lp.rot);
         lp.shade = shading == Shading::kGouraud;
@@ -292,30 +301,121 @@ struct Rasterizer::Impl {
         lp.view[0] = view_dir.x, lp.view[1] = view_dir.y, lp.view[2] = view_dir.z;
         lp.perspective = perspective;
       }
-      const float* normals = lit ? &m.normals.data()->x : nullptr;
       parallelFor(m.positions.size(), kVertexGrain, [&](size_t b, size_t e) {
         KernelScratch& ks = kernel_scratch;
         ks.resize(e - b);
         detail::vertexKernel(kp, positions + 3 * b, e - b, ks.out(), options->simd);
-        if (kernel_lighting)
-          detail::lightKernel(lp, normals + 3 * b, ks.f[4].data(), ks.f[5].data(), ks.f[6].data(),
-                              e - b, ks.light.data(), options->simd);
         for (size_t i = b; i < e; ++i) {
-          const size_t j = i - b, g = base + i;
-          verts.clip[g] = Vec4f{ks.f[0][j], ks.f[1][j], ks.f[2][j], ks.f[3][j]};
-          RasterVertex& r = verts.rv[g];
+          const size_t j = i - b;
+          uint32_t code = ks.code[j];
+          ScreenXY p{ks.fx[j], ks.fy[j]};
+          if (code & (kNeedsClip | kInvalid))
+            p = ScreenXY{detail::kScreenSentinel, detail::kScreenSentinel};
+          else
+            code = (code & ~kOutSides) | detail::screenSideCode(p.x, p.y, width, height);
+          verts.xy[base + i] = p;
+          verts.code[base + i] = code;
+        }
+      });
+    }
+  }
+
+  // The record of vertex i of call c, after the position pass: the attribute pass's values
+  // for one vertex by the scalar kernels (the SIMD ones give the same bits), with its clip
+  // position. Clipping uses it for the vertices of the triangles it cuts.
+  RasterVertex vertexRecord(size_t c, size_t i, Vec4f& clip) const {
+    const TriangleMesh& m = *calls[c].mesh;
+    float f[9];
+    int32_t fx, fy;
+    uint32_t code;
+    const detail::VertexKernelOut o{f,     f + 1, f + 2, f + 3, f + 4, f + 5,
+                                    f + 6, &fx,   &fy,   f + 7, f + 8, &code};
+    detail::vertexKernelScalarOne(call_kp[c], &m.positions[i].x, o);
+    clip = Vec4f{f[0], f[1], f[2], f[3]};
+    RasterVertex r;
+    r.z = f[7];
+    r.iw = f[8];
+    r.world = Vec3f{f[4], f[5], f[6]};
+    r.attr = Vec3f{0, 0, 0};
+    if (call_kernel_lighting[c]) {
+      float a[3];
+      detail::lightKernelScalarOne(call_light[c], &m.normals[i].x, f[4], f[5], f[6], a);
+      r.attr = Vec3f{a[0], a[1], a[2]};
+    } else if (call_shading[c] == Shading::kGouraud) {
+      r.attr = shade(shadeContext(calls[c]), r.world,
+                     normalizeOrZero(calls[c].world.applyNormal(m.normals[i])));
+    }
+    return r;
+  }
+
+  // The attribute pass: records of the vertices the set-up marked, through the kernels in
+  // compacted batches (gathered positions and normals).
+  void attributeStage() {
+    for (size_t c = 0; c < calls.size(); ++c) {
+      const DrawCall& call = calls[c];
+      const TriangleMesh& m = *call.mesh;
+      const size_t base = vertex_base[c];
+      const bool kernel_lighting = call_kernel_lighting[c];
+      const bool gouraud_scalar = !kernel_lighting && call_shading[c] == Shading::kGouraud;
+      const ShadeContext sc = shadeContext(call);
+      const float* positions = &m.positions.data()->x;
+      const float* normals = kernel_lighting ? &m.normals.data()->x : nullptr;
+      parallelFor(m.positions.size(), kVertexGrain, [&](size_t b, size_t e) {
+        KernelScratch& ks = kernel_scratch;
+        uint8_t* used = verts.used.data() + base;
+        // The marked vertices of [b, e); a batch that marks a quarter or more is computed
+        // whole (contiguous loads and stores), a sparser one gathered.
+        ks.list.resize(e - b);
+        uint32_t* list = ks.list.data();
+        size_t n = 0;
+        for (size_t i = b; i < e;) {
+          uint64_t word = 1;
+          if (i + 8 <= e) std::memcpy(&word, used + i, 8);
+          if (!word) {  // eight unmarked vertices
+            i += 8;
+            continue;
+          }
+          list[n] = uint32_t(i);
+          n += used[i] != 0;
+          ++i;
+        }
+        if (n == 0) return;
+        const bool dense = 4 * n >= e - b;
+        if (dense) {
+          n = e - b;
+          for (size_t j = 0; j < n; ++j) list[j] = uint32_t(b + j);
+        }
+        std::memset(used + b, 0, e - b);
+        ks.resize(n);
+        const float* pos = positions + 3 * b;
+        const float* nrm = kernel_lighting ? normals + 3 * b : nullptr;
+        if (!dense) {
+          ks.pos.resize(3 * n);
+          if (kernel_lighting) ks.nrm.resize(3 * n);
+          for (size_t j = 0; j < n; ++j) {
+            std::memcpy(&ks.pos[3 * j], positions + 3 * size_t(list[j]), 3 * sizeof(float));
+            if (kernel_lighting)
+              std::memcpy(&ks.nrm[3 * j], normals + 3 * size_t(list[j]), 3 * sizeof(float));
+          }
+          pos = ks.pos.data();
+          nrm = ks.nrm.data();
+        }
+        detail::vertexKernel(call_kp[c], pos, n, ks.out(), options->simd);
+        if (kernel_lighting)
+          detail::lightKernel(call_light[c], nrm, ks.f[4].data(), ks.f[5].data(), ks.f[6].data(), n,
+                              ks.light.data(), options->simd);
+        for (size_t j = 0; j < n; ++j) {
+          RasterVertex& r = verts.rv[base + list[j]];
           r.world = Vec3f{ks.f[4][j], ks.f[5][j], ks.f[6][j]};
           r.z = ks.f[7][j];
           r.iw = ks.f[8][j];
-          ScreenVertex& sv = verts.screen[g];
-          sv.fx = ks.fx[j];
-          sv.fy = ks.fy[j];
-          sv.code = ks.code[j];
-          if (textured) verts.uv[g] = m.uvs[i];
           if (kernel_lighting)
             r.attr = Vec3f{ks.light[3 * j], ks.light[3 * j + 1], ks.light[3 * j + 2]};
-          else if (shading == Shading::kGouraud)
-            r.attr = shade(sc, r.world, normalizeOrZero(call.world.applyNormal(m.normals[i])));
+          else if (gouraud_scalar)
+            r.attr =
+                shade(sc, r.world, normalizeOrZero(call.world.applyNormal(m.normals[list[j]])));
+          else
+            r.attr = Vec3f{0, 0, 0};
         }
       });
     }
@@ -326,7 +426,9 @@ struct Rasterizer::Impl {
     std::vector<float> f[9];  // clip x y z w, world x y z, z′, 1/w
     std::vector<int32_t> fx, fy;
     std::vector<uint32_t> code;
-    std::vector<float> light;  // 3 per vertex: colour or world normal
+    std::vector<float> light;     // 3 per vertex: colour or world normal
+    std::vector<uint32_t> list;   // attribute pass: the marked vertices of the batch
+    std::vector<float> pos, nrm;  // and their gathered positions and normals
     void resize(size_t n) {
       for (auto& v : f) v.resize(n);
       light.resize(3 * n);
@@ -444,7 +546,6 @@ struct Rasterizer::Impl {
   // Set-up of triangle `tri` of draw call c: index check, trivial reject, clipping, then
   // setupTriangle for each piece.
   void setupOne(Chunk& ch, size_t c, size_t tri) {
-    const ScreenVertex* sv = verts.screen.data();
     const DrawCall& call = calls[c];
     const TriangleMesh& m = *call.mesh;
     const std::span<const uint32_t> list = call_indices[c];
@@ -457,26 +558,26 @@ struct Rasterizer::Impl {
     }
     const uint32_t base = uint32_t(vertex_base[c]);
     const uint32_t v[3] = {base + idx[0], base + idx[1], base + idx[2]};
-    const ScreenVertex &s0 = sv[v[0]], &s1 = sv[v[1]], &s2 = sv[v[2]];
-    const uint32_t o0 = s0.code, o1 = s1.code, o2 = s2.code;
+    const uint32_t o0 = verts.code[v[0]], o1 = verts.code[v[1]], o2 = verts.code[v[2]];
     if ((o0 & o1 & o2 & kOutVolume) || ((o0 | o1 | o2) & kInvalid)) {
       ++ch.stats.triangles_rejected;
       return;
     }
     const uint16_t any = uint16_t((o0 | o1 | o2) & kNeedsClip);
     if (!any) {
-      const int32_t x[3] = {s0.fx, s1.fx, s2.fx};
-      const int32_t y[3] = {s0.fy, s1.fy, s2.fy};
+      const ScreenXY &s0 = verts.xy[v[0]], &s1 = verts.xy[v[1]], &s2 = verts.xy[v[2]];
+      const int32_t x[3] = {s0.x, s1.x, s2.x};
+      const int32_t y[3] = {s0.y, s1.y, s2.y};
       setupTriangle(ch, uint32_t(c), x, y, v);
       return;
     }
     ++ch.stats.triangles_clipped;
     ClipVertex poly[9];
     for (int k = 0; k < 3; ++k) {
-      poly[k].clip = verts.clip[v[k]];
-      poly[k].world = verts.rv[v[k]].world;
-      poly[k].attr = verts.rv[v[k]].attr;
-      poly[k].uv = call_textured[c] ? verts.uv[v[k]] : Vec2f{0, 0};
+      const RasterVertex r = vertexRecord(c, idx[k], poly[k].clip);
+      poly[k].world = r.world;
+      poly[k].attr = r.attr;
+      poly[k].uv = call_textured[c] ? m.uvs[idx[k]] : Vec2f{0, 0};
     }
     const int n = clipPolygon(poly, 3, any, gx, gy);
     if (n < 3) return;
@@ -493,7 +594,25 @@ struct Rasterizer::Impl {
       setupTriangle(ch, uint32_t(c), x, y, fv);
     }
   }
-  static thread_local std::vector<int32_t> classes_scratch;
+  // Per-thread outputs of the SIMD set-up pass (detail::ClassifyOut's arrays).
+  struct ClassifyScratch {
+    std::vector<uint32_t> u[6];  // keep, flags, v[3], box_x (then box_y below)
+    std::vector<int32_t> i[6];   // x[3], y[3]
+    std::vector<uint32_t> box_y;
+    detail::ClassifyOut out(size_t n) {
+      for (auto& a : u) a.resize(n);
+      for (auto& a : i) a.resize(n);
+      box_y.resize(n);
+      return {u[0].data(),
+              u[1].data(),
+              {i[0].data(), i[1].data(), i[2].data()},
+              {i[3].data(), i[4].data(), i[5].data()},
+              {u[2].data(), u[3].data(), u[4].data()},
+              u[5].data(),
+              box_y.data()};
+    }
+  };
+  static thread_local ClassifyScratch classify_scratch;
 
   void setupChunk(size_t chunk_index, size_t begin, size_t end) {
     Chunk& ch = chunks[chunk_index];
@@ -505,7 +624,7 @@ struct Rasterizer::Impl {
                1;
     // Per draw call run: the SIMD pre-pass counts the triangles it can decide; the rest go
     // through setupOne in their order.
-    static_assert(sizeof(ScreenVertex) == 3 * sizeof(int32_t));
+    static_assert(sizeof(ScreenXY) == 2 * sizeof(int32_t));
     size_t g = begin;
     while (g < end) {
       while (g >= triangle_base[c + 1]) ++c;
@@ -514,33 +633,43 @@ struct Rasterizer::Impl {
       const size_t tri0 = call.first_triangle + (g - triangle_base[c]);
       const size_t count = run_end - g;
       detail::SetupKernelParams kp;
-      kp.screen = reinterpret_cast<const int32_t*>(verts.screen.data());
+      kp.xy = reinterpret_cast<const int32_t*>(verts.xy.data());
+      kp.code = verts.code.data();
       kp.base = uint32_t(vertex_base[c]);
       kp.vertex_count = uint32_t(call.mesh->positions.size());
       kp.cull = call.cull == CullMode::kBack ? 1 : call.cull == CullMode::kFront ? 2 : 0;
       kp.front_ccw = front_ccw;
       kp.width = width;
       kp.height = height;
-      classes_scratch.resize(count);
-      detail::classifyTriangles(kp, call_indices[c].data() + 3 * tri0, count,
-                                classes_scratch.data(), options->simd);
-      for (size_t k = 0; k < count; ++k) {
-        switch (classes_scratch[k]) {
-          case detail::kTriRejected:
-            ++ch.stats.triangles_submitted;
-            ++ch.stats.triangles_rejected;
-            break;
-          case detail::kTriDegenerate:
-            ++ch.stats.triangles_submitted;
-            ++ch.stats.triangles_degenerate;
-            break;
-          case detail::kTriCulled:
-            ++ch.stats.triangles_submitted;
-            ++ch.stats.triangles_culled;
-            break;
-          default:
-            setupOne(ch, c, tri0 + k);
+      const detail::ClassifyOut out = classify_scratch.out(count + detail::kClassifyPadding);
+      detail::ClassifyCounts decided;
+      const size_t kept = detail::classifyTriangles(kp, call_indices[c].data() + 3 * tri0, count,
+                                                    out, decided, options->simd);
+      ch.stats.triangles_submitted += count;
+      ch.stats.triangles_rejected += decided.rejected;
+      ch.stats.triangles_degenerate += decided.degenerate;
+      ch.stats.triangles_culled += decided.culled;
+      const Shading shading = call_shading[c];
+      for (size_t k = 0; k < kept; ++k) {
+        if (!(out.flags[k] & detail::kKeptDecided)) {
+          --ch.stats.triangles_submitted;  // setupOne counts it
+          setupOne(ch, c, tri0 + out.keep[k]);
+          continue;
         }
+        SetupTri& s = ch.tris.emplace_back();
+        for (int j = 0; j < 3; ++j) {
+          s.x[j] = out.x[j][k];
+          s.y[j] = out.y[j][k];
+          s.v[j] = out.v[j][k];
+        }
+        s.x0 = int16_t(out.box_x[k] & 0xffff);
+        s.x1 = int16_t(out.box_x[k] >> 16);
+        s.y0 = int16_t(out.box_y[k] & 0xffff);
+        s.y1 = int16_t(out.box_y[k] >> 16);
+        s.call = uint32_t(c);
+        s.front = (out.flags[k] & detail::kKeptFront) != 0;
+        s.shading = shading;
+        ++ch.stats.triangles_rasterized;
       }
       g = run_end;
     }
@@ -548,6 +677,11 @@ struct Rasterizer::Impl {
     const size_t tiles = size_t(tiles_x) * tiles_y;
     ch.tile_offset.assign(tiles + 1, 0);
     for (const SetupTri& t : ch.tris) {
+      // Mark the records the raster stage will read (chunks mark concurrently: relaxed
+      // atomic stores of the same value).
+      for (uint32_t v : t.v)
+        if (!(v & kChunkVertex))
+          std::atomic_ref<uint8_t>(verts.used[v]).store(1, std::memory_order_relaxed);
       for (int ty = t.y0 / kTileSize; ty <= t.y1 / kTileSize; ++ty)
         for (int tx = t.x0 / kTileSize; tx <= t.x1 / kTileSize; ++tx)
           ++ch.tile_offset[size_t(ty) * tiles_x + tx + 1];
@@ -629,7 +763,8 @@ struct Rasterizer::Impl {
     } tg;
     if (textured) {
       for (int k = 0; k < 3; ++k)
-        uv[k] = (t.v[k] & kChunkVertex) ? ch.extra[t.v[k] & ~kChunkVertex].uv : verts.uv[t.v[k]];
+        uv[k] = (t.v[k] & kChunkVertex) ? ch.extra[t.v[k] & ~kChunkVertex].uv
+                                        : call.mesh->uvs[t.v[k] - vertex_base[t.call]];
       for (int k = 0; k < 3; ++k) {
         const float gxk = float(-dy[k] * kOne) * inv_area * rv[k].iw;
         const float gyk = float(dx[k] * kOne) * inv_area * rv[k].iw;
@@ -874,7 +1009,7 @@ struct Rasterizer::Impl {
 };
 
 thread_local std::vector<uint32_t> Rasterizer::Impl::fill_scratch;
-thread_local std::vector<int32_t> Rasterizer::Impl::classes_scratch;
+thread_local Rasterizer::Impl::ClassifyScratch Rasterizer::Impl::classify_scratch;
 thread_local Rasterizer::Impl::KernelScratch Rasterizer::Impl::kernel_scratch;
 
 Rasterizer::Rasterizer() : impl_(std::make_unique<Impl>()) {}
@@ -943,8 +1078,8 @@ Status Rasterizer::render(const Camera& camera, std::span<const DrawCall> calls,
   if (options.front_counts) options.front_counts->assign(pixels, 0);
   if (options.back_counts) options.back_counts->assign(pixels, 0);
 
-  im.vertexStage();
-  st.vertices_transformed = im.verts.screen.size();
+  im.positionStage();
+  st.vertices_transformed = im.verts.xy.size();
   st.vertex_ms = msSince(t0);
 
   auto t1 = Clock::now();
@@ -973,6 +1108,10 @@ Status Rasterizer::render(const Camera& camera, std::span<const DrawCall> calls,
     st.triangles_rasterized += ch.stats.triangles_rasterized;
   }
   st.setup_ms = msSince(t1);
+
+  auto t_attr = Clock::now();
+  im.attributeStage();
+  st.vertex_ms += msSince(t_attr);
 
   auto t2 = Clock::now();
   const size_t tiles = size_t(im.tiles_x) * im.tiles_y;

@@ -13,46 +13,60 @@ HWY_BEFORE_NAMESPACE();
 namespace tessera::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-void ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT indices, size_t count,
-                  int32_t* HWY_RESTRICT out) {
+size_t ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT indices, size_t count,
+                    const ClassifyOut& out, ClassifyCounts& counts) {
+#if HWY_TARGET == HWY_SCALAR  // one lane: no halves to gather into; the scalar loop
+  size_t kept = 0;
+  for (size_t t = 0; t < count; ++t) classifyOneScalar(p, indices, uint32_t(t), out, kept, counts);
+  return kept;
+#else
   const hn::ScalableTag<int32_t> d;
   const hn::RebindToUnsigned<decltype(d)> du;
+  const hn::Half<decltype(du)> duh;
+  const hn::Repartition<int64_t, decltype(d)> d64;
+  const hn::RebindToUnsigned<decltype(d64)> du64;
   using V = hn::Vec<decltype(d)>;
+  using VU = hn::Vec<decltype(du)>;
   const size_t lanes = hn::Lanes(d);
-  const V zero = hn::Zero(d), limit = hn::Set(d, 1 << 15), three = hn::Set(d, 3);
+  const V zero = hn::Zero(d), limit = hn::Set(d, 1 << 15);
   const V w1 = hn::Set(d, p.width - 1), h1 = hn::Set(d, p.height - 1);
+  const V w256 = hn::Set(d, p.width * 256), h256 = hn::Set(d, p.height * 256);
   const V c128 = hn::Set(d, 128), c129 = hn::Set(d, 129), onev = hn::Set(d, 1);
-  const auto vcount = hn::Set(du, p.vertex_count);
-  const auto ubase = hn::Set(du, p.base);
-  size_t t = 0;
+  const V sentinel = hn::Set(d, kScreenSentinel);
+  const VU vcount = hn::Set(du, p.vertex_count), ubase = hn::Set(du, p.base);
+  const V iota = hn::Iota(d, 0);
+  const int64_t* xy = reinterpret_cast<const int64_t*>(p.xy);
+  // Screen positions of `lanes` vertices: two 64-bit gathers of (x, y) pairs, split into x
+  // and y lanes in triangle order.
+  auto gather = [&](VU g, V& x, V& y) {
+    const auto lo =
+        hn::GatherIndex(d64, xy, hn::BitCast(d64, hn::PromoteTo(du64, hn::LowerHalf(duh, g))));
+    const auto hi =
+        hn::GatherIndex(d64, xy, hn::BitCast(d64, hn::PromoteTo(du64, hn::UpperHalf(duh, g))));
+    x = hn::ConcatEven(d, hn::BitCast(d, hi), hn::BitCast(d, lo));
+    y = hn::ConcatOdd(d, hn::BitCast(d, hi), hn::BitCast(d, lo));
+  };
+  size_t t = 0, kept = 0;
   for (; t + lanes <= count; t += lanes) {
-    hn::Vec<decltype(du)> i0, i1, i2;
+    VU i0, i1, i2;
     hn::LoadInterleaved3(du, indices + 3 * t, i0, i1, i2);
-    const auto in_range =
-        hn::And(hn::And(hn::Lt(i0, vcount), hn::Lt(i1, vcount)), hn::Lt(i2, vcount));
+    const auto in_range = hn::RebindMask(
+        d, hn::And(hn::And(hn::Lt(i0, vcount), hn::Lt(i1, vcount)), hn::Lt(i2, vcount)));
     // Out-of-range lanes gather vertex 0 of the call and are left to the scalar set-up.
-    const V g0 = hn::Mul(hn::BitCast(d, hn::Add(hn::IfThenElseZero(in_range, i0), ubase)), three);
-    const V g1 = hn::Mul(hn::BitCast(d, hn::Add(hn::IfThenElseZero(in_range, i1), ubase)), three);
-    const V g2 = hn::Mul(hn::BitCast(d, hn::Add(hn::IfThenElseZero(in_range, i2), ubase)), three);
-    const V x0 = hn::GatherIndex(d, p.screen, g0), y0 = hn::GatherIndex(d, p.screen + 1, g0);
-    const V x1 = hn::GatherIndex(d, p.screen, g1), y1 = hn::GatherIndex(d, p.screen + 1, g1);
-    const V x2 = hn::GatherIndex(d, p.screen, g2), y2 = hn::GatherIndex(d, p.screen + 1, g2);
-    const V c0 = hn::GatherIndex(d, p.screen + 2, g0), c1 = hn::GatherIndex(d, p.screen + 2, g1),
-            c2 = hn::GatherIndex(d, p.screen + 2, g2);
-    const auto rejected = hn::RebindMask(
-        d, hn::And(in_range, hn::Or(hn::Ne(hn::And(hn::BitCast(du, hn::And(hn::And(c0, c1), c2)),
-                                                   hn::Set(du, kOutVolume)),
-                                           hn::Zero(du)),
-                                    hn::Ne(hn::And(hn::BitCast(du, hn::Or(hn::Or(c0, c1), c2)),
-                                                   hn::Set(du, kInvalid)),
-                                           hn::Zero(du)))));
+    const auto ok = hn::RebindMask(du, in_range);
+    V x0, y0, x1, y1, x2, y2;
+    gather(hn::Add(hn::IfThenElseZero(ok, i0), ubase), x0, y0);
+    gather(hn::Add(hn::IfThenElseZero(ok, i1), ubase), x1, y1);
+    gather(hn::Add(hn::IfThenElseZero(ok, i2), ubase), x2, y2);
+    // A vertex that needs clipping (or is invalid) has the sentinel: the scalar set-up
+    // decides its triangles from the outcodes.
     const auto clip =
-        hn::Ne(hn::And(hn::Or(hn::Or(c0, c1), c2), hn::Set(d, int32_t(kNeedsClip))), zero);
+        hn::Or(hn::Or(hn::Eq(x0, sentinel), hn::Eq(x1, sentinel)), hn::Eq(x2, sentinel));
     const V dx1 = hn::Sub(x1, x0), dy1 = hn::Sub(y1, y0), dx2 = hn::Sub(x2, x0),
             dy2 = hn::Sub(y2, y0);
     const V big = hn::Max(hn::Max(hn::Abs(dx1), hn::Abs(dy1)), hn::Max(hn::Abs(dx2), hn::Abs(dy2)));
     const auto small = hn::Lt(big, limit);
-    const auto decided = hn::AndNot(clip, hn::And(small, hn::RebindMask(d, in_range)));
+    const auto decided = hn::AndNot(clip, hn::And(small, in_range));
     const V area = hn::Sub(hn::Mul(dx1, dy2), hn::Mul(dy1, dx2));
     const auto degenerate = hn::Eq(area, zero);
     const auto ccw = hn::Lt(area, zero);
@@ -60,6 +74,11 @@ void ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT indic
     const auto culled = p.cull == 1 ? hn::Not(front) : p.cull == 2 ? front : hn::FirstN(d, 0);
     const V xmin = hn::Min(hn::Min(x0, x1), x2), xmax = hn::Max(hn::Max(x0, x1), x2);
     const V ymin = hn::Min(hn::Min(y0, y1), y2), ymax = hn::Max(hn::Max(y0, y1), y2);
+    // Wholly beyond one side of the image: the outcode test, in the screen-position form the
+    // outcodes of such vertices have (screenSideCode).
+    const auto rejected =
+        hn::AndNot(clip, hn::And(in_range, hn::Or(hn::Or(hn::Lt(xmax, zero), hn::Gt(xmin, w256)),
+                                                  hn::Or(hn::Lt(ymax, zero), hn::Gt(ymin, h256)))));
     const V px0 = hn::Max(zero, hn::Add(hn::ShiftRight<8>(hn::Sub(xmin, c129)), onev));
     const V px1 = hn::Min(w1, hn::ShiftRight<8>(hn::Sub(xmax, c128)));
     const V py0 = hn::Max(zero, hn::Add(hn::ShiftRight<8>(hn::Sub(ymin, c129)), onev));
@@ -83,14 +102,51 @@ void ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT indic
       empty = hn::Or(empty, hn::AndNot(inside, single));
     }
     // The scalar order of decisions: rejected, degenerate area, culled, empty box.
-    V cls = hn::IfThenElse(empty, hn::Set(d, kTriDegenerate), zero);
-    cls = hn::IfThenElse(culled, hn::Set(d, kTriCulled), cls);
-    cls = hn::IfThenElse(degenerate, hn::Set(d, kTriDegenerate), cls);
-    cls = hn::IfThenElseZero(decided, cls);
-    cls = hn::IfThenElse(rejected, hn::Set(d, kTriRejected), cls);
-    hn::StoreU(cls, d, out + t);
+    const auto is_rejected = rejected;
+    const auto is_degenerate = hn::AndNot(is_rejected, hn::And(decided, degenerate));
+    const auto is_culled =
+        hn::AndNot(is_rejected, hn::And(hn::AndNot(degenerate, culled), decided));
+    const auto is_empty =
+        hn::AndNot(is_rejected, hn::And(decided, hn::AndNot(hn::Or(degenerate, culled), empty)));
+    const auto kept_mask =
+        hn::Not(hn::Or(hn::Or(is_rejected, is_degenerate), hn::Or(is_culled, is_empty)));
+    counts.rejected += hn::CountTrue(d, is_rejected);
+    counts.degenerate += hn::CountTrue(d, is_degenerate) + hn::CountTrue(d, is_empty);
+    counts.culled += hn::CountTrue(d, is_culled);
+    // The kept lanes, compressed in registers and stored whole (the arrays have room for a
+    // vector beyond `count`; the memory form of the compress instruction is microcoded and
+    // slow on some CPUs, Zen 4): the triangle number, and for the decided survivors their
+    // set-up record — vertices ordered to a positive area (B and C swapped when the area is
+    // negative), the pixel box, the facing.
+    auto put = [&](V v, int32_t* dst) { hn::StoreU(hn::Compress(v, kept_mask), d, dst + kept); };
+    auto putu = [&](VU v, uint32_t* dst) {
+      put(hn::BitCast(d, v), reinterpret_cast<int32_t*>(dst));
+    };
+    put(hn::Add(iota, hn::Set(d, int32_t(t))), reinterpret_cast<int32_t*>(out.keep));
+    const auto survivor = hn::And(kept_mask, decided);
+    const V flags =
+        hn::Or(hn::IfThenElseZero(survivor, onev), hn::IfThenElseZero(front, hn::Set(d, 2)));
+    put(flags, reinterpret_cast<int32_t*>(out.flags));
+    if (!hn::AllFalse(d, survivor)) {
+      const auto ccw_u = hn::RebindMask(du, ccw);
+      const VU v0 = hn::Add(i0, ubase), v1 = hn::Add(i1, ubase), v2 = hn::Add(i2, ubase);
+      put(x0, out.x[0]);
+      put(y0, out.y[0]);
+      put(hn::IfThenElse(ccw, x2, x1), out.x[1]);
+      put(hn::IfThenElse(ccw, y2, y1), out.y[1]);
+      put(hn::IfThenElse(ccw, x1, x2), out.x[2]);
+      put(hn::IfThenElse(ccw, y1, y2), out.y[2]);
+      putu(v0, out.v[0]);
+      putu(hn::IfThenElse(ccw_u, v2, v1), out.v[1]);
+      putu(hn::IfThenElse(ccw_u, v1, v2), out.v[2]);
+      putu(hn::BitCast(du, hn::Or(px0, hn::ShiftLeft<16>(px1))), out.box_x);
+      putu(hn::BitCast(du, hn::Or(py0, hn::ShiftLeft<16>(py1))), out.box_y);
+    }
+    kept += hn::CountTrue(d, kept_mask);
   }
-  for (; t < count; ++t) out[t] = classifyTriangleScalar(p, indices + 3 * t);
+  for (; t < count; ++t) classifyOneScalar(p, indices, uint32_t(t), out, kept, counts);
+  return kept;
+#endif
 }
 
 }  // namespace tessera::detail::HWY_NAMESPACE
@@ -101,13 +157,12 @@ namespace tessera::detail {
 
 HWY_EXPORT(ClassifySimd);
 
-void classifyTriangles(const SetupKernelParams& p, const uint32_t* indices, size_t count,
-                       int32_t* out, bool simd) {
-  if (simd) {
-    HWY_DYNAMIC_DISPATCH(ClassifySimd)(p, indices, count, out);
-    return;
-  }
-  for (size_t t = 0; t < count; ++t) out[t] = classifyTriangleScalar(p, indices + 3 * t);
+size_t classifyTriangles(const SetupKernelParams& p, const uint32_t* indices, size_t count,
+                         const ClassifyOut& out, ClassifyCounts& counts, bool simd) {
+  if (simd) return HWY_DYNAMIC_DISPATCH(ClassifySimd)(p, indices, count, out, counts);
+  size_t kept = 0;
+  for (size_t t = 0; t < count; ++t) classifyOneScalar(p, indices, uint32_t(t), out, kept, counts);
+  return kept;
 }
 
 }  // namespace tessera::detail

@@ -1,8 +1,10 @@
 // A SIMD pre-pass of triangle set-up (seed 004 slides 18–19: back-face culling by the signed
 // area, the bounding box of covered pixel centres; seed 000 "Back-face culling"): classifies a
 // run of triangles so that the ones that are certainly rejected, culled or cover no pixel centre
-// are counted without going through the scalar set-up, which then sees only the rest — in their
-// original order, so the triangles a tile receives and their order do not change.
+// are counted without going through the scalar set-up, and the survivors it can decide leave
+// it set up; the scalar set-up sees only the rest. The kept triangles come as a compact list
+// (so the set-up loop does not branch on every triangle's class) in their original order, so
+// the triangles a tile receives and their order do not change.
 //
 // The SIMD path (Highway, runtime dispatch) decides only triangles whose fixed-point edge
 // vectors are below 2^15 subpixels (128 pixels), where the area fits int32 exactly, and also
@@ -22,12 +24,29 @@ namespace tessera::detail {
 
 enum : int32_t { kTriKeep = 0, kTriRejected = 1, kTriDegenerate = 2, kTriCulled = 3 };
 
+// The screen x and y of a vertex that needs clipping or is invalid (its outcode says which).
+inline constexpr int32_t kScreenSentinel = INT32_MIN;
+
+// The side bits of the outcode of a vertex inside the guard band, from its fixed-point screen
+// position (8 subpixel bits): beyond x = 0, x = width, y = 0 (top) or y = height (bottom) of
+// the image. A triangle whose three vertices share one of them covers no pixel centre.
+inline uint32_t screenSideCode(int32_t fx, int32_t fy, int32_t width, int32_t height) {
+  uint32_t code = 0;
+  if (fx < 0) code |= kOutLeft;
+  if (fx > width * 256) code |= kOutRight;
+  if (fy > height * 256) code |= kOutBottom;
+  if (fy < 0) code |= kOutTop;
+  return code;
+}
+
 struct SetupKernelParams {
-  const int32_t* screen = nullptr;  // per vertex (fx, fy, code) as three int32
-  uint32_t base = 0;                // first vertex of the draw call in `screen`
-  uint32_t vertex_count = 0;        // of the draw call
-  int cull = 1;                     // 0 none, 1 back faces, 2 front faces
-  bool front_ccw = true;            // front faces appear counter-clockwise on the image
+  const int32_t* xy = nullptr;     // per vertex (fx, fy), 8-byte aligned; kScreenSentinel when
+                                   // the vertex needs clipping
+  const uint32_t* code = nullptr;  // per vertex outcode
+  uint32_t base = 0;               // first vertex of the draw call in `xy` and `code`
+  uint32_t vertex_count = 0;       // of the draw call
+  int cull = 1;                    // 0 none, 1 back faces, 2 front faces
+  bool front_ccw = true;           // front faces appear counter-clockwise on the image
   int32_t width = 1, height = 1;
 };
 
@@ -47,10 +66,11 @@ inline void pixelBox(const int32_t x[3], const int32_t y[3], int32_t width, int3
 inline int32_t classifyTriangleScalar(const SetupKernelParams& p, const uint32_t* idx) {
   if (idx[0] >= p.vertex_count || idx[1] >= p.vertex_count || idx[2] >= p.vertex_count)
     return kTriKeep;  // the scalar set-up reports it
-  const int32_t* a = p.screen + 3 * size_t(p.base + idx[0]);
-  const int32_t* b = p.screen + 3 * size_t(p.base + idx[1]);
-  const int32_t* c = p.screen + 3 * size_t(p.base + idx[2]);
-  const uint32_t ca = uint32_t(a[2]), cb = uint32_t(b[2]), cc = uint32_t(c[2]);
+  const int32_t* a = p.xy + 2 * size_t(p.base + idx[0]);
+  const int32_t* b = p.xy + 2 * size_t(p.base + idx[1]);
+  const int32_t* c = p.xy + 2 * size_t(p.base + idx[2]);
+  const uint32_t ca = p.code[p.base + idx[0]], cb = p.code[p.base + idx[1]],
+                 cc = p.code[p.base + idx[2]];
   if ((ca & cb & cc & kOutVolume) || ((ca | cb | cc) & kInvalid)) return kTriRejected;
   if ((ca | cb | cc) & kNeedsClip) return kTriKeep;
   const int64_t area = (int64_t(b[0]) - a[0]) * (int64_t(c[1]) - a[1]) -
@@ -65,8 +85,48 @@ inline int32_t classifyTriangleScalar(const SetupKernelParams& p, const uint32_t
   return kTriKeep;
 }
 
-// out[t] = class of triangle t (indices 3t .. 3t + 2), t < count.
-void classifyTriangles(const SetupKernelParams& p, const uint32_t* indices, size_t count,
-                       int32_t* out, bool simd);
+// Triangles decided without the scalar set-up, by class.
+struct ClassifyCounts {
+  uint64_t rejected = 0, degenerate = 0, culled = 0;
+};
+
+// The triangles classification keeps, entry k for the k-th kept one. Each array has room for
+// count + kClassifyPadding entries (whole vectors are stored).
+inline constexpr size_t kClassifyPadding = 64;
+enum : uint32_t { kKeptDecided = 1, kKeptFront = 2 };
+struct ClassifyOut {
+  uint32_t* keep;   // triangle number t
+  uint32_t* flags;  // kKeptDecided: the SIMD pass set the triangle up (fields below); else the
+                    // scalar set-up must. kKeptFront: it faces the viewer (decided ones).
+  // Decided ones: the set-up record, vertices ordered to a positive area.
+  int32_t *x[3], *y[3];
+  uint32_t* v[3];           // vertex numbers, base included
+  uint32_t *box_x, *box_y;  // pixel box: first | last << 16
+};
+
+// Triangle t by the scalar classification: counted, or appended to the kept ones for the
+// scalar set-up.
+inline void classifyOneScalar(const SetupKernelParams& p, const uint32_t* indices, uint32_t t,
+                              const ClassifyOut& out, size_t& kept, ClassifyCounts& counts) {
+  switch (classifyTriangleScalar(p, indices + 3 * size_t(t))) {
+    case kTriRejected:
+      ++counts.rejected;
+      break;
+    case kTriDegenerate:
+      ++counts.degenerate;
+      break;
+    case kTriCulled:
+      ++counts.culled;
+      break;
+    default:
+      out.keep[kept] = t;
+      out.flags[kept++] = 0;
+  }
+}
+
+// Classifies triangles 0 .. count − 1 (indices 3t .. 3t + 2): adds the decided ones to
+// `counts` and writes the others to `out`, in increasing order of t; returns how many.
+size_t classifyTriangles(const SetupKernelParams& p, const uint32_t* indices, size_t count,
+                         const ClassifyOut& out, ClassifyCounts& counts, bool simd);
 
 }  // namespace tessera::detail
