@@ -241,7 +241,6 @@ struct Rasterizer::Impl {
     verts.resize(vertex_base[n_calls]);
     for (size_t c = 0; c < n_calls; ++c) {
       const DrawCall& call = calls[c];
-      const TriangleMesh& m = *call.mesh;
       const Mat4f mvp = view_projection * call.world.toMatrix();
       detail::VertexKernelParams& kp = call_kp[c];
       for (int r = 0; r < 4; ++r)
@@ -259,8 +258,6 @@ struct Rasterizer::Impl {
       kp.perspective = perspective;
       const Shading shading = call_shading[c];
       const ShadeContext sc = shadeContext(call);
-      const size_t base = vertex_base[c];
-      const float* positions = &m.positions.data()->x;
       // Lighting by the light kernel (Gouraud colour or Phong world normal) when the exponent
       // is an integer it handles; otherwise shade() per vertex.
       detail::LightKernelParams& lp = call_light[c];
@@ -301,22 +298,47 @@ struct Rasterizer::Impl {
         lp.view[0] = view_dir.x, lp.view[1] = view_dir.y, lp.view[2] = view_dir.z;
         lp.perspective = perspective;
       }
-      parallelFor(m.positions.size(), kVertexGrain, [&](size_t b, size_t e) {
-        KernelScratch& ks = kernel_scratch;
-        ks.resize(e - b);
-        detail::vertexKernel(kp, positions + 3 * b, e - b, ks.out(), options->simd);
-        for (size_t i = b; i < e; ++i) {
-          const size_t j = i - b;
-          uint32_t code = ks.code[j];
-          ScreenXY p{ks.fx[j], ks.fy[j]};
-          if (code & (kNeedsClip | kInvalid))
-            p = ScreenXY{detail::kScreenSentinel, detail::kScreenSentinel};
-          else
-            code = (code & ~kOutSides) | detail::screenSideCode(p.x, p.y, width, height);
-          verts.xy[base + i] = p;
-          verts.code[base + i] = code;
-        }
-      });
+    }
+    forVertexRanges([this](size_t c, size_t b, size_t e) { positionRange(c, b, e); });
+  }
+
+  // Runs body(c, b, e) for vertices b .. e − 1 of draw call c, over all calls, in parallel
+  // grains of the concatenated vertex arrays: one dispatch for every call (a grain may span
+  // several small ones).
+  template <typename Body>
+  void forVertexRanges(Body&& body) {
+    parallelFor(vertex_base.back(), kVertexGrain, [&](size_t gb, size_t ge) {
+      size_t c = size_t(std::upper_bound(vertex_base.begin(), vertex_base.end(), gb) -
+                        vertex_base.begin()) -
+                 1;
+      for (size_t g = gb; g < ge;) {
+        while (g >= vertex_base[c + 1]) ++c;
+        const size_t e = std::min(ge, vertex_base[c + 1]);
+        body(c, g - vertex_base[c], e - vertex_base[c]);
+        g = e;
+      }
+    });
+  }
+
+  // The position pass over vertices [b, e) of call c: screen positions and outcodes.
+  void positionRange(size_t c, size_t b, size_t e) {
+    const float* positions = &calls[c].mesh->positions.data()->x;
+    const size_t base = vertex_base[c];
+    KernelScratch& ks = kernel_scratch;
+    ks.resize(e - b);
+    detail::VertexKernelOut screen_only = ks.out();
+    screen_only.zs = nullptr;
+    detail::vertexKernel(call_kp[c], positions + 3 * b, e - b, screen_only, options->simd);
+    for (size_t i = b; i < e; ++i) {
+      const size_t j = i - b;
+      uint32_t code = ks.code[j];
+      ScreenXY p{ks.fx[j], ks.fy[j]};
+      if (code & (kNeedsClip | kInvalid))
+        p = ScreenXY{detail::kScreenSentinel, detail::kScreenSentinel};
+      else
+        code = (code & ~kOutSides) | detail::screenSideCode(p.x, p.y, width, height);
+      verts.xy[base + i] = p;
+      verts.code[base + i] = code;
     }
   }
 
@@ -351,73 +373,73 @@ struct Rasterizer::Impl {
   // The attribute pass: records of the vertices the set-up marked, through the kernels in
   // compacted batches (gathered positions and normals).
   void attributeStage() {
-    for (size_t c = 0; c < calls.size(); ++c) {
-      const DrawCall& call = calls[c];
-      const TriangleMesh& m = *call.mesh;
-      const size_t base = vertex_base[c];
-      const bool kernel_lighting = call_kernel_lighting[c];
-      const bool gouraud_scalar = !kernel_lighting && call_shading[c] == Shading::kGouraud;
-      const ShadeContext sc = shadeContext(call);
-      const float* positions = &m.positions.data()->x;
-      const float* normals = kernel_lighting ? &m.normals.data()->x : nullptr;
-      parallelFor(m.positions.size(), kVertexGrain, [&](size_t b, size_t e) {
-        KernelScratch& ks = kernel_scratch;
-        uint8_t* used = verts.used.data() + base;
-        // The marked vertices of [b, e); a batch that marks a quarter or more is computed
-        // whole (contiguous loads and stores), a sparser one gathered.
-        ks.list.resize(e - b);
-        uint32_t* list = ks.list.data();
-        size_t n = 0;
-        for (size_t i = b; i < e;) {
-          uint64_t word = 1;
-          if (i + 8 <= e) std::memcpy(&word, used + i, 8);
-          if (!word) {  // eight unmarked vertices
-            i += 8;
-            continue;
-          }
-          list[n] = uint32_t(i);
-          n += used[i] != 0;
-          ++i;
-        }
-        if (n == 0) return;
-        const bool dense = 4 * n >= e - b;
-        if (dense) {
-          n = e - b;
-          for (size_t j = 0; j < n; ++j) list[j] = uint32_t(b + j);
-        }
-        std::memset(used + b, 0, e - b);
-        ks.resize(n);
-        const float* pos = positions + 3 * b;
-        const float* nrm = kernel_lighting ? normals + 3 * b : nullptr;
-        if (!dense) {
-          ks.pos.resize(3 * n);
-          if (kernel_lighting) ks.nrm.resize(3 * n);
-          for (size_t j = 0; j < n; ++j) {
-            std::memcpy(&ks.pos[3 * j], positions + 3 * size_t(list[j]), 3 * sizeof(float));
-            if (kernel_lighting)
-              std::memcpy(&ks.nrm[3 * j], normals + 3 * size_t(list[j]), 3 * sizeof(float));
-          }
-          pos = ks.pos.data();
-          nrm = ks.nrm.data();
-        }
-        detail::vertexKernel(call_kp[c], pos, n, ks.out(), options->simd);
+    forVertexRanges([this](size_t c, size_t b, size_t e) { attributeRange(c, b, e); });
+  }
+
+  // The attribute pass over vertices [b, e) of call c.
+  void attributeRange(size_t c, size_t b, size_t e) {
+    const DrawCall& call = calls[c];
+    const TriangleMesh& m = *call.mesh;
+    const size_t base = vertex_base[c];
+    const bool kernel_lighting = call_kernel_lighting[c];
+    const bool gouraud_scalar = !kernel_lighting && call_shading[c] == Shading::kGouraud;
+    const float* positions = &m.positions.data()->x;
+    const float* normals = kernel_lighting ? &m.normals.data()->x : nullptr;
+    KernelScratch& ks = kernel_scratch;
+    uint8_t* used = verts.used.data() + base;
+    // The marked vertices of [b, e); a batch that marks a quarter or more is computed
+    // whole (contiguous loads and stores), a sparser one gathered.
+    ks.list.resize(e - b);
+    uint32_t* list = ks.list.data();
+    size_t n = 0;
+    for (size_t i = b; i < e;) {
+      uint64_t word = 1;
+      if (i + 8 <= e) std::memcpy(&word, used + i, 8);
+      if (!word) {  // eight unmarked vertices
+        i += 8;
+        continue;
+      }
+      list[n] = uint32_t(i);
+      n += used[i] != 0;
+      ++i;
+    }
+    if (n == 0) return;
+    const bool dense = 4 * n >= e - b;
+    if (dense) {
+      n = e - b;
+      for (size_t j = 0; j < n; ++j) list[j] = uint32_t(b + j);
+    }
+    std::memset(used + b, 0, e - b);
+    ks.resize(n);
+    const float* pos = positions + 3 * b;
+    const float* nrm = kernel_lighting ? normals + 3 * b : nullptr;
+    if (!dense) {
+      ks.pos.resize(3 * n);
+      if (kernel_lighting) ks.nrm.resize(3 * n);
+      for (size_t j = 0; j < n; ++j) {
+        std::memcpy(&ks.pos[3 * j], positions + 3 * size_t(list[j]), 3 * sizeof(float));
         if (kernel_lighting)
-          detail::lightKernel(call_light[c], nrm, ks.f[4].data(), ks.f[5].data(), ks.f[6].data(), n,
-                              ks.light.data(), options->simd);
-        for (size_t j = 0; j < n; ++j) {
-          RasterVertex& r = verts.rv[base + list[j]];
-          r.world = Vec3f{ks.f[4][j], ks.f[5][j], ks.f[6][j]};
-          r.z = ks.f[7][j];
-          r.iw = ks.f[8][j];
-          if (kernel_lighting)
-            r.attr = Vec3f{ks.light[3 * j], ks.light[3 * j + 1], ks.light[3 * j + 2]};
-          else if (gouraud_scalar)
-            r.attr =
-                shade(sc, r.world, normalizeOrZero(call.world.applyNormal(m.normals[list[j]])));
-          else
-            r.attr = Vec3f{0, 0, 0};
-        }
-      });
+          std::memcpy(&ks.nrm[3 * j], normals + 3 * size_t(list[j]), 3 * sizeof(float));
+      }
+      pos = ks.pos.data();
+      nrm = ks.nrm.data();
+    }
+    detail::vertexKernel(call_kp[c], pos, n, ks.out(), options->simd);
+    if (kernel_lighting)
+      detail::lightKernel(call_light[c], nrm, ks.f[4].data(), ks.f[5].data(), ks.f[6].data(), n,
+                          ks.light.data(), options->simd);
+    for (size_t j = 0; j < n; ++j) {
+      RasterVertex& r = verts.rv[base + list[j]];
+      r.world = Vec3f{ks.f[4][j], ks.f[5][j], ks.f[6][j]};
+      r.z = ks.f[7][j];
+      r.iw = ks.f[8][j];
+      if (kernel_lighting)
+        r.attr = Vec3f{ks.light[3 * j], ks.light[3 * j + 1], ks.light[3 * j + 2]};
+      else if (gouraud_scalar)
+        r.attr = shade(shadeContext(call), r.world,
+                       normalizeOrZero(call.world.applyNormal(m.normals[list[j]])));
+      else
+        r.attr = Vec3f{0, 0, 0};
     }
   }
 

@@ -45,19 +45,21 @@ void VertexKernelSimd(const VertexKernelParams& p, const float* HWY_RESTRICT pos
         hn::Add(hn::Add(hn::Add(hn::Mul(m[8], x), hn::Mul(m[9], y)), hn::Mul(m[10], z)), m[11]);
     const V cw =
         hn::Add(hn::Add(hn::Add(hn::Mul(m[12], x), hn::Mul(m[13], y)), hn::Mul(m[14], z)), m[15]);
-    hn::StoreU(cx, d, out.cx + i);
-    hn::StoreU(cy, d, out.cy + i);
-    hn::StoreU(cz, d, out.cz + i);
-    hn::StoreU(cw, d, out.cw + i);
-    const V wx = hn::Add(
-        hn::Mul(hn::Add(hn::Add(hn::Mul(r[0], x), hn::Mul(r[1], y)), hn::Mul(r[2], z)), s), tx);
-    const V wy = hn::Add(
-        hn::Mul(hn::Add(hn::Add(hn::Mul(r[3], x), hn::Mul(r[4], y)), hn::Mul(r[5], z)), s), ty);
-    const V wz = hn::Add(
-        hn::Mul(hn::Add(hn::Add(hn::Mul(r[6], x), hn::Mul(r[7], y)), hn::Mul(r[8], z)), s), tz);
-    hn::StoreU(wx, d, out.wx + i);
-    hn::StoreU(wy, d, out.wy + i);
-    hn::StoreU(wz, d, out.wz + i);
+    if (out.zs) {  // else the screen-only form (VertexKernelOut)
+      hn::StoreU(cx, d, out.cx + i);
+      hn::StoreU(cy, d, out.cy + i);
+      hn::StoreU(cz, d, out.cz + i);
+      hn::StoreU(cw, d, out.cw + i);
+      const V wx = hn::Add(
+          hn::Mul(hn::Add(hn::Add(hn::Mul(r[0], x), hn::Mul(r[1], y)), hn::Mul(r[2], z)), s), tx);
+      const V wy = hn::Add(
+          hn::Mul(hn::Add(hn::Add(hn::Mul(r[3], x), hn::Mul(r[4], y)), hn::Mul(r[5], z)), s), ty);
+      const V wz = hn::Add(
+          hn::Mul(hn::Add(hn::Add(hn::Mul(r[6], x), hn::Mul(r[7], y)), hn::Mul(r[8], z)), s), tz);
+      hn::StoreU(wx, d, out.wx + i);
+      hn::StoreU(wy, d, out.wy + i);
+      hn::StoreU(wz, d, out.wz + i);
+    }
     // Outcodes.
     const V nw = hn::Neg(cw);
     auto code = hn::Or(bit(hn::Lt(cx, nw), kOutLeft), bit(hn::Gt(cx, cw), kOutRight));
@@ -88,15 +90,14 @@ void VertexKernelSimd(const VertexKernelParams& p, const float* HWY_RESTRICT pos
     hn::StoreU(
         hn::IfThenElseZero(vi, hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(sy, sub), half)))), di,
         out.fy + i);
-    hn::StoreU(hn::IfThenElseZero(valid, hn::Mul(cz, iw)), d, out.zs + i);
-    hn::StoreU(hn::IfThenElseZero(valid, p.perspective ? iw : one), d, out.iw + i);
+    if (out.zs) {
+      hn::StoreU(hn::IfThenElseZero(valid, hn::Mul(cz, iw)), d, out.zs + i);
+      hn::StoreU(hn::IfThenElseZero(valid, p.perspective ? iw : one), d, out.iw + i);
+    }
   }
   // The tail, one vertex at a time with the same operations.
   for (; i < n; ++i) {
-    VertexKernelOut o = out;
-    o.cx += i, o.cy += i, o.cz += i, o.cw += i, o.wx += i, o.wy += i, o.wz += i;
-    o.fx += i, o.fy += i, o.zs += i, o.iw += i, o.code += i;
-    vertexKernelScalarOne(p, positions + 3 * i, o);
+    vertexKernelScalarOne(p, positions + 3 * i, out.at(i));
   }
 }
 
@@ -155,10 +156,7 @@ void vertexKernel(const VertexKernelParams& p, const float* positions, size_t n,
     return;
   }
   for (size_t i = 0; i < n; ++i) {
-    VertexKernelOut o = out;
-    o.cx += i, o.cy += i, o.cz += i, o.cw += i, o.wx += i, o.wy += i, o.wz += i;
-    o.fx += i, o.fy += i, o.zs += i, o.iw += i, o.code += i;
-    vertexKernelScalarOne(p, positions + 3 * i, o);
+    vertexKernelScalarOne(p, positions + 3 * i, out.at(i));
   }
 }
 

@@ -41,13 +41,25 @@ struct VertexKernelParams {
 };
 
 // Structure-of-arrays outputs, n entries each. fx, fy, zs, iw are meaningful only where the
-// code has no kNeedsClip or kInvalid bit.
+// code has no kNeedsClip or kInvalid bit. The screen-only form (zs null) writes fx, fy and
+// code alone.
 struct VertexKernelOut {
   float *cx, *cy, *cz, *cw;  // clip position
   float *wx, *wy, *wz;       // world position
   int32_t *fx, *fy;          // fixed-point screen position (8 subpixel bits)
   float *zs, *iw;            // z′ and 1/w
   uint32_t* code;
+
+  // The outputs of entry i.
+  VertexKernelOut at(size_t i) const {
+    VertexKernelOut o = *this;
+    o.fx += i, o.fy += i, o.code += i;
+    if (zs) {
+      o.cx += i, o.cy += i, o.cz += i, o.cw += i, o.wx += i, o.wy += i, o.wz += i;
+      o.zs += i, o.iw += i;
+    }
+    return o;
+  }
 };
 
 // Clip position → fixed-point screen position (8 subpixel bits), z′ and 1/w (1 when not
@@ -72,11 +84,13 @@ inline void vertexKernelScalarOne(const VertexKernelParams& p, const float* pos,
   const float cy = m[4] * x + m[5] * y + m[6] * z + m[7];
   const float cz = m[8] * x + m[9] * y + m[10] * z + m[11];
   const float cw = m[12] * x + m[13] * y + m[14] * z + m[15];
-  *o.cx = cx, *o.cy = cy, *o.cz = cz, *o.cw = cw;
-  const float* r = p.rot;
-  *o.wx = (r[0] * x + r[1] * y + r[2] * z) * p.scale + p.trans[0];
-  *o.wy = (r[3] * x + r[4] * y + r[5] * z) * p.scale + p.trans[1];
-  *o.wz = (r[6] * x + r[7] * y + r[8] * z) * p.scale + p.trans[2];
+  if (o.zs) {
+    *o.cx = cx, *o.cy = cy, *o.cz = cz, *o.cw = cw;
+    const float* r = p.rot;
+    *o.wx = (r[0] * x + r[1] * y + r[2] * z) * p.scale + p.trans[0];
+    *o.wy = (r[3] * x + r[4] * y + r[5] * z) * p.scale + p.trans[1];
+    *o.wz = (r[6] * x + r[7] * y + r[8] * z) * p.scale + p.trans[2];
+  }
   uint32_t code = 0;
   if (cx < -cw) code |= kOutLeft;
   if (cx > cw) code |= kOutRight;
@@ -93,10 +107,12 @@ inline void vertexKernelScalarOne(const VertexKernelParams& p, const float* pos,
   *o.code = code;
   if (code & (kNeedsClip | kInvalid)) {
     *o.fx = *o.fy = 0;
-    *o.zs = *o.iw = 0;
+    if (o.zs) *o.zs = *o.iw = 0;
     return;
   }
-  projectClip(cx, cy, cz, cw, p.half_w, p.half_h, p.perspective, *o.fx, *o.fy, *o.zs, *o.iw);
+  float zs, iw;
+  projectClip(cx, cy, cz, cw, p.half_w, p.half_h, p.perspective, *o.fx, *o.fy, zs, iw);
+  if (o.zs) *o.zs = zs, *o.iw = iw;
 }
 
 // Per-vertex lighting (Gouraud) or the world normal (Phong), after the transform kernel:
