@@ -934,60 +934,68 @@ struct Rasterizer::Impl {
       pr.stride = size_t(width);
     }
 
-    // Blocks of kBlockSize² pixels aligned to the image grid.
-    const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
-    for (int by = by0; by <= y1; by += kBlockSize) {
-      for (int bx = bx0; bx <= x1; bx += kBlockSize) {
-        const int cx0 = std::max(bx, x0), cx1 = std::min(bx + kBlockSize - 1, x1);
-        const int cy0 = std::max(by, y0), cy1 = std::min(by + kBlockSize - 1, y1);
-        // Edge values at the corner pixel centres of the clipped block: all < 0 on one edge →
-        // reject; all ≥ 0 on every edge → accept without per-pixel tests.
-        bool reject = false, accept = true, block_fits = true;
-        int64_t ec[3];
-        for (int k = 0; k < 3 && !reject; ++k) {
-          ec[k] = e0[k] + dx[k] * int64_t(cy0 - y0) * kOne - dy[k] * int64_t(cx0 - x0) * kOne;
-          const int64_t sx = -dy[k] * int64_t(cx1 - cx0) * kOne;
-          const int64_t sy = dx[k] * int64_t(cy1 - cy0) * kOne;
-          const int64_t lo = ec[k] + std::min<int64_t>(0, sx) + std::min<int64_t>(0, sy);
-          const int64_t hi = ec[k] + std::max<int64_t>(0, sx) + std::max<int64_t>(0, sy);
-          if (hi < 0) reject = true;
-          if (lo < 0) accept = false;
-          block_fits = block_fits && lo > -kBlockLimit && hi < kBlockLimit;
+    // A rectangle of at most kBlockSize² pixels: the edge values at its corner pixel centres
+    // decide trivial reject (all < 0 on one edge) and accept (all ≥ 0 on every edge, no
+    // per-pixel tests).
+    auto block = [&](int cx0, int cy0, int cx1, int cy1) {
+      // Edge values at the corner pixel centres of the clipped block: all < 0 on one edge →
+      // reject; all ≥ 0 on every edge → accept without per-pixel tests.
+      bool reject = false, accept = true, block_fits = true;
+      int64_t ec[3];
+      for (int k = 0; k < 3 && !reject; ++k) {
+        ec[k] = e0[k] + dx[k] * int64_t(cy0 - y0) * kOne - dy[k] * int64_t(cx0 - x0) * kOne;
+        const int64_t sx = -dy[k] * int64_t(cx1 - cx0) * kOne;
+        const int64_t sy = dx[k] * int64_t(cy1 - cy0) * kOne;
+        const int64_t lo = ec[k] + std::min<int64_t>(0, sx) + std::min<int64_t>(0, sy);
+        const int64_t hi = ec[k] + std::max<int64_t>(0, sx) + std::max<int64_t>(0, sy);
+        if (hi < 0) reject = true;
+        if (lo < 0) accept = false;
+        block_fits = block_fits && lo > -kBlockLimit && hi < kBlockLimit;
+      }
+      if (reject) return;
+      // The whole block through the SIMD kernel when every edge value in it fits int32
+      // (extremes at the corners: lo and hi above).
+      if (row_simd) {
+        pr.wide = !block_fits;
+        for (int k = 0; k < 3; ++k) {
+          pr.e[k] = int32_t(ec[k]);
+          pr.e64[k] = ec[k];
         }
-        if (reject) continue;
-        // The whole block through the SIMD kernel when every edge value in it fits int32
-        // (extremes at the corners: lo and hi above).
-        if (row_simd) {
-          pr.wide = !block_fits;
-          for (int k = 0; k < 3; ++k) {
-            pr.e[k] = int32_t(ec[k]);
-            pr.e64[k] = ec[k];
-          }
-          pr.count = cx1 - cx0 + 1;
-          pr.rows = cy1 - cy0 + 1;
-          const size_t first = size_t(cy0) * size_t(width) + size_t(cx0);
-          pr.depth = depth.data() + first;
-          pr.color = image + first * 4;
-          const uint64_t written = detail::shadePixelRow(pr);
-          for (int r = 0; r < pr.rows; ++r) {
-            const uint64_t bits = (written >> (8 * r)) & 0xff;
-            tc.covered[size_t(cy0 + r - tc.y0)] |= bits << (cx0 - tc.x0);
-          }
-          tc.shaded += uint64_t(__builtin_popcountll(written));
-          continue;
+        pr.count = cx1 - cx0 + 1;
+        pr.rows = cy1 - cy0 + 1;
+        const size_t first = size_t(cy0) * size_t(width) + size_t(cx0);
+        pr.depth = depth.data() + first;
+        pr.color = image + first * 4;
+        const uint64_t written = detail::shadePixelRow(pr);
+        for (int r = 0; r < pr.rows; ++r) {
+          const uint64_t bits = (written >> (8 * r)) & 0xff;
+          tc.covered[size_t(cy0 + r - tc.y0)] |= bits << (cx0 - tc.x0);
         }
-        for (int y = cy0; y <= cy1; ++y) {
-          int64_t e[3];
-          for (int k = 0; k < 3; ++k) e[k] = ec[k] + dx[k] * int64_t(y - cy0) * kOne;
-          for (int x = cx0; x <= cx1; ++x) {
-            if (x > cx0)
-              for (int k = 0; k < 3; ++k) e[k] -= dy[k] * kOne;
-            if (!accept && (e[0] < 0 || e[1] < 0 || e[2] < 0)) continue;
-            shadePixel(x, y, e);
-          }
+        tc.shaded += uint64_t(__builtin_popcountll(written));
+        return;
+      }
+      for (int y = cy0; y <= cy1; ++y) {
+        int64_t e[3];
+        for (int k = 0; k < 3; ++k) e[k] = ec[k] + dx[k] * int64_t(y - cy0) * kOne;
+        for (int x = cx0; x <= cx1; ++x) {
+          if (x > cx0)
+            for (int k = 0; k < 3; ++k) e[k] -= dy[k] * kOne;
+          if (!accept && (e[0] < 0 || e[1] < 0 || e[2] < 0)) continue;
+          shadePixel(x, y, e);
         }
       }
+    };
+    // A box within one block's size goes as one rectangle, wherever it lies on the block
+    // grid; larger ones by blocks of kBlockSize² pixels aligned to the image grid.
+    if (x1 - x0 < kBlockSize && y1 - y0 < kBlockSize) {
+      block(x0, y0, x1, y1);
+      return;
     }
+    const int bx0 = x0 & ~(kBlockSize - 1), by0 = y0 & ~(kBlockSize - 1);
+    for (int by = by0; by <= y1; by += kBlockSize)
+      for (int bx = bx0; bx <= x1; bx += kBlockSize)
+        block(std::max(bx, x0), std::max(by, y0), std::min(bx + kBlockSize - 1, x1),
+              std::min(by + kBlockSize - 1, y1));
   }
 
   void rasterTile(size_t tile, uint8_t* image) {
