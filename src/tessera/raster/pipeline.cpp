@@ -69,6 +69,11 @@ struct SetupTri {
   uint32_t call;
   bool front;
   Shading shading;
+  // one_pixel: a one-pixel box whose (unbiased) edge functions E_k at the pixel centre, which
+  // the set-up tested, fit int32 and are in e (edge k runs from vertex k+1 to vertex k+2;
+  // E_0 + E_1 + E_2 = twice the area).
+  bool one_pixel;
+  int32_t e[3];
 };
 constexpr uint32_t kChunkVertex = 0x80000000u;
 
@@ -146,6 +151,30 @@ struct alignas(32) RasterVertex {
 };
 static_assert(sizeof(RasterVertex) == 32);
 
+// The per-pixel arithmetic shared by the raster paths (one fixed order of operations, so
+// every path gives the same bits): depth from the screen-space barycentrics l_k, the
+// perspective-correct ones b_k (weights l_k/w_k normalised), attributes from those.
+inline float interpolateDepth(const RasterVertex rv[3], float l0, float l1, float l2) {
+  return rv[0].z * l0 + rv[1].z * l1 + rv[2].z * l2;
+}
+inline void perspectiveWeights(const RasterVertex rv[3], float l0, float l1, float l2, float& b0,
+                               float& b1, float& b2) {
+  const float w0 = l0 * rv[0].iw, w1 = l1 * rv[1].iw, w2 = l2 * rv[2].iw;
+  const float iw = 1.0f / (w0 + w1 + w2);
+  b0 = w0 * iw, b1 = w1 * iw, b2 = w2 * iw;
+}
+inline Vec3f interpolateAttr(const RasterVertex rv[3], float b0, float b1, float b2) {
+  return {rv[0].attr.x * b0 + rv[1].attr.x * b1 + rv[2].attr.x * b2,
+          rv[0].attr.y * b0 + rv[1].attr.y * b1 + rv[2].attr.y * b2,
+          rv[0].attr.z * b0 + rv[1].attr.z * b1 + rv[2].attr.z * b2};
+}
+inline void writeRgba(uint8_t* px, const Vec3f& rgb) {
+  px[0] = toByte(rgb.x);
+  px[1] = toByte(rgb.y);
+  px[2] = toByte(rgb.z);
+  px[3] = 255;
+}
+
 // Per-vertex results of the vertex stage. The set-up reads only the screen positions and
 // outcodes (8 + 4 bytes a vertex), which the position pass writes for every vertex; the raster
 // stage reads the records, which the attribute pass writes only for the vertices of binned
@@ -193,6 +222,7 @@ struct Rasterizer::Impl {
   std::vector<uint8_t> call_phong_simd;
   std::vector<detail::VertexKernelParams> call_kp;
   std::vector<uint8_t> call_kernel_lighting;  // lit by the light kernel (else shade())
+  std::vector<uint8_t> call_one_pixel;        // one-pixel triangles may take shadeOnePixel
   VertexArrays verts;
   std::vector<Chunk> chunks;
 
@@ -231,12 +261,16 @@ struct Rasterizer::Impl {
     call_phong_simd.assign(n_calls, 0);
     call_kp.resize(n_calls);
     call_kernel_lighting.assign(n_calls, 0);
+    call_one_pixel.assign(n_calls, 0);
     for (size_t c = 0; c < n_calls; ++c) {
       const TriangleMesh& m = *calls[c].mesh;
       vertex_base[c + 1] = vertex_base[c] + m.positions.size();
       // Without vertex normals a mesh is shaded flat (face normals).
       call_shading[c] = m.normals.size() == m.positions.size() ? calls[c].shading : Shading::kFlat;
       call_textured[c] = calls[c].material.texture && m.uvs.size() == m.positions.size();
+      call_one_pixel[c] = call_shading[c] == Shading::kGouraud && !call_textured[c] &&
+                          !calls[c].wireframe && !calls[c].wire_overlay && !options->front_counts &&
+                          !options->back_counts;
     }
     verts.resize(vertex_base[n_calls]);
     for (size_t c = 0; c < n_calls; ++c) {
@@ -529,23 +563,29 @@ struct Rasterizer::Impl {
       return;
     }
     const int o1 = area < 0 ? 2 : 1, o2 = area < 0 ? 1 : 2;  // make the area positive
+    int64_t e[3] = {0, 0, 0};
     if (px0 == px1 && py0 == py1) {
       // One candidate pixel (most triangles of dense meshes): test its centre now, with the
       // raster stage's edge functions and top-left rule, so misses are never binned.
       const int64_t cx = int64_t(px0) * kOne + kHalf, cy = int64_t(py0) * kOne + kHalf;
       // Edge a → b covers the centre: E > 0, or E = 0 on a top or left edge.
-      auto covers = [cx, cy](int64_t ax, int64_t ay, int64_t bx, int64_t by) {
+      auto covers = [cx, cy](int64_t ax, int64_t ay, int64_t bx, int64_t by, int64_t& e) {
         const int64_t ex = bx - ax, ey = by - ay;
-        const int64_t e = ex * (cy - ay) - ey * (cx - ax);
+        e = ex * (cy - ay) - ey * (cx - ax);
         return e > 0 || (e == 0 && (ey < 0 || (ey == 0 && ex > 0)));
       };
       const int64_t ax = x[0], ay = y[0], bx = x[o1], by = y[o1], qx = x[o2], qy = y[o2];
-      if (!covers(bx, by, qx, qy) || !covers(qx, qy, ax, ay) || !covers(ax, ay, bx, by)) {
+      if (!covers(bx, by, qx, qy, e[0]) || !covers(qx, qy, ax, ay, e[1]) ||
+          !covers(ax, ay, bx, by, e[2])) {
         ++ch.stats.triangles_degenerate;  // covers no pixel centre
         return;
       }
     }
     SetupTri& s = ch.tris.emplace_back();
+    constexpr int64_t kLimit = int64_t(1) << 31;
+    // E ≥ 0 here (the centre is covered); a clamped box of a huge triangle may not fit.
+    s.one_pixel = px0 == px1 && py0 == py1 && e[0] < kLimit && e[1] < kLimit && e[2] < kLimit;
+    for (int k = 0; k < 3; ++k) s.e[k] = s.one_pixel ? int32_t(e[k]) : 0;
     s.x[0] = x[0];
     s.y[0] = y[0];
     s.v[0] = v[0];
@@ -619,7 +659,7 @@ struct Rasterizer::Impl {
   // Per-thread outputs of the SIMD set-up pass (detail::ClassifyOut's arrays).
   struct ClassifyScratch {
     std::vector<uint32_t> u[6];  // keep, flags, v[3], box_x (then box_y below)
-    std::vector<int32_t> i[6];   // x[3], y[3]
+    std::vector<int32_t> i[9];   // x[3], y[3], e[3]
     std::vector<uint32_t> box_y;
     detail::ClassifyOut out(size_t n) {
       for (auto& a : u) a.resize(n);
@@ -631,7 +671,8 @@ struct Rasterizer::Impl {
               {i[3].data(), i[4].data(), i[5].data()},
               {u[2].data(), u[3].data(), u[4].data()},
               u[5].data(),
-              box_y.data()};
+              box_y.data(),
+              {i[6].data(), i[7].data(), i[8].data()}};
     }
   };
   static thread_local ClassifyScratch classify_scratch;
@@ -691,6 +732,8 @@ struct Rasterizer::Impl {
         s.call = uint32_t(c);
         s.front = (out.flags[k] & detail::kKeptFront) != 0;
         s.shading = shading;
+        s.one_pixel = s.x0 == s.x1 && s.y0 == s.y1;  // small: its E fit int32
+        for (int j = 0; j < 3; ++j) s.e[j] = out.e[j][k];
         ++ch.stats.triangles_rasterized;
       }
       g = run_end;
@@ -735,6 +778,28 @@ struct Rasterizer::Impl {
       return {c.zs, c.iw, c.attr, c.world};
     }
     return verts.rv[v];
+  }
+
+  // A one-pixel Gouraud triangle from the edge values the set-up kept: rasterTriangle's
+  // per-pixel arithmetic without its per-triangle set-up (most triangles of dense meshes).
+  void shadeOnePixel(const Chunk& ch, const SetupTri& t, TileContext& tc, uint8_t* image) {
+    const int x = t.x0, y = t.y0;
+    const size_t pix = size_t(y) * size_t(width) + size_t(x);
+    const RasterVertex rv[3] = {vertex(ch, t.v[0]), vertex(ch, t.v[1]), vertex(ch, t.v[2])};
+    const float inv_area = 1.0f / float(int64_t(t.e[0]) + t.e[1] + t.e[2]);
+    const float l0 = float(t.e[0]) * inv_area, l1 = float(t.e[1]) * inv_area,
+                l2 = float(t.e[2]) * inv_area;
+    const float z = interpolateDepth(rv, l0, l1, l2);
+    if (calls[t.call].depth_test) {
+      const float dz = depth[pix];
+      if (reversed ? !(z > dz) : !(z < dz)) return;
+    }
+    depth[pix] = z;
+    tc.covered[size_t(y - tc.y0)] |= uint64_t(1) << (x - tc.x0);
+    ++tc.shaded;
+    float b0, b1, b2;
+    perspectiveWeights(rv, l0, l1, l2, b0, b1, b2);
+    writeRgba(image + pix * 4, interpolateAttr(rv, b0, b1, b2));
   }
 
   // One triangle over the part of its box inside tile rectangle [tx0, tx1] × [ty0, ty1].
@@ -824,7 +889,7 @@ struct Rasterizer::Impl {
       const float l0 = float(e[0] - bias[0]) * inv_area;
       const float l1 = float(e[1] - bias[1]) * inv_area;
       const float l2 = float(e[2] - bias[2]) * inv_area;
-      const float z = rv[0].z * l0 + rv[1].z * l1 + rv[2].z * l2;
+      const float z = interpolateDepth(rv, l0, l1, l2);
       if (depth_test) {
         const float dz = depth[pix];
         if (reversed ? !(z > dz) : !(z < dz)) return;
@@ -844,12 +909,11 @@ struct Rasterizer::Impl {
       if (on_wire) {
         rgb = wire_color;
       } else {
-        // Perspective-correct weights.
-        const float w0 = l0 * rv[0].iw, w1 = l1 * rv[1].iw, w2 = l2 * rv[2].iw;
-        const float iw = 1.0f / (w0 + w1 + w2);
-        const float b0 = w0 * iw, b1 = w1 * iw, b2 = w2 * iw;
+        float b0, b1, b2;
+        perspectiveWeights(rv, l0, l1, l2, b0, b1, b2);
         Vec3f tex{1, 1, 1};
         if (textured) {
+          const float iw = 1.0f / (l0 * rv[0].iw + l1 * rv[1].iw + l2 * rv[2].iw);
           const float u = uv[0].x * b0 + uv[1].x * b1 + uv[2].x * b2;
           const float v = uv[0].y * b0 + uv[1].y * b1 + uv[2].y * b2;
           // The footprint: d(u, v)/d(x, y) of the perspective-correct quotient.
@@ -865,9 +929,7 @@ struct Rasterizer::Impl {
         if (t.shading == Shading::kFlat) {
           rgb = Vec3f{flat_color.x * tex.x, flat_color.y * tex.y, flat_color.z * tex.z};
         } else {
-          const Vec3f a{rv[0].attr.x * b0 + rv[1].attr.x * b1 + rv[2].attr.x * b2,
-                        rv[0].attr.y * b0 + rv[1].attr.y * b1 + rv[2].attr.y * b2,
-                        rv[0].attr.z * b0 + rv[1].attr.z * b1 + rv[2].attr.z * b2};
+          const Vec3f a = interpolateAttr(rv, b0, b1, b2);
           if (t.shading == Shading::kGouraud) {
             rgb = Vec3f{a.x * tex.x, a.y * tex.y, a.z * tex.z};
           } else {
@@ -881,11 +943,7 @@ struct Rasterizer::Impl {
           }
         }
       }
-      uint8_t* px = image + pix * 4;
-      px[0] = toByte(rgb.x);
-      px[1] = toByte(rgb.y);
-      px[2] = toByte(rgb.z);
-      px[3] = 255;
+      writeRgba(image + pix * 4, rgb);
     };
     // A one-pixel box was tested at set-up: the triangle covers that pixel's centre.
     if (t.x0 == t.x1 && t.y0 == t.y1) {
@@ -1028,7 +1086,11 @@ struct Rasterizer::Impl {
           for (uint32_t v : a.v)
             if (!(v & kChunkVertex)) __builtin_prefetch(&verts.rv[v]);
         }
-        rasterTriangle(ch, ch.binned[i], x0, y0, x1, y1, tc, image);
+        const SetupTri& t = ch.binned[i];
+        if (t.one_pixel && call_one_pixel[t.call])
+          shadeOnePixel(ch, t, tc, image);
+        else
+          rasterTriangle(ch, t, x0, y0, x1, y1, tc, image);
       }
     }
     tile_shaded[tile] = tc.shaded;

@@ -87,18 +87,20 @@ size_t ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT ind
     // One candidate pixel: its centre tested as the scalar set-up does (vertices ordered to a
     // positive area, edges B→C, C→A, A→B, top-left rule); all values < 2^24 here, exact.
     const auto single = hn::And(hn::Eq(px0, px1), hn::Eq(py0, py1));
+    V edge[3] = {zero, zero, zero};  // at the centre, for one-pixel boxes
     if (!hn::AllFalse(d, single)) {
       const V cx = hn::Add(hn::ShiftLeft<8>(px0), c128), cy = hn::Add(hn::ShiftLeft<8>(py0), c128);
       const V bx = hn::IfThenElse(ccw, x2, x1), by = hn::IfThenElse(ccw, y2, y1);
       const V qx = hn::IfThenElse(ccw, x1, x2), qy = hn::IfThenElse(ccw, y1, y2);
-      auto covers = [&](V ax, V ay, V ex_to, V ey_to) {
+      auto covers = [&](V ax, V ay, V ex_to, V ey_to, V& e) {
         const V ex = hn::Sub(ex_to, ax), ey = hn::Sub(ey_to, ay);
-        const V e = hn::Sub(hn::Mul(ex, hn::Sub(cy, ay)), hn::Mul(ey, hn::Sub(cx, ax)));
+        e = hn::Sub(hn::Mul(ex, hn::Sub(cy, ay)), hn::Mul(ey, hn::Sub(cx, ax)));
         const auto top_left = hn::Or(hn::Lt(ey, zero), hn::And(hn::Eq(ey, zero), hn::Gt(ex, zero)));
         return hn::Or(hn::Gt(e, zero), hn::And(hn::Eq(e, zero), top_left));
       };
       const auto inside =
-          hn::And(hn::And(covers(bx, by, qx, qy), covers(qx, qy, x0, y0)), covers(x0, y0, bx, by));
+          hn::And(hn::And(covers(bx, by, qx, qy, edge[0]), covers(qx, qy, x0, y0, edge[1])),
+                  covers(x0, y0, bx, by, edge[2]));
       empty = hn::Or(empty, hn::AndNot(inside, single));
     }
     // The scalar order of decisions: rejected, degenerate area, culled, empty box.
@@ -141,6 +143,7 @@ size_t ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT ind
       putu(hn::IfThenElse(ccw_u, v1, v2), out.v[2]);
       putu(hn::BitCast(du, hn::Or(px0, hn::ShiftLeft<16>(px1))), out.box_x);
       putu(hn::BitCast(du, hn::Or(py0, hn::ShiftLeft<16>(py1))), out.box_y);
+      for (int k = 0; k < 3; ++k) put(edge[k], out.e[k]);
     }
     kept += hn::CountTrue(d, kept_mask);
   }

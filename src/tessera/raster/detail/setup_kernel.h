@@ -102,6 +102,7 @@ struct ClassifyOut {
   int32_t *x[3], *y[3];
   uint32_t* v[3];           // vertex numbers, base included
   uint32_t *box_x, *box_y;  // pixel box: first | last << 16
+  int32_t* e[3];            // one-pixel boxes: the edge values at the centre (SetupTri::e)
 };
 
 // Triangle t by the scalar classification: counted, or appended to the kept ones for the
