@@ -100,6 +100,35 @@ TEST(VertexKernel, SimdEqualsScalarBitForBitAndDoublePrecision) {
     if (trial % 3 != 0) {
       EXPECT_GT(projected, n / 10);
     }
+    // The screen form (the position pass's): SIMD = scalar, and both equal the full form's
+    // results rewritten by its definition.
+    p.width = 1920, p.height = 1080;
+    std::vector<int32_t> xy_simd(2 * n, -7), xy_scalar(2 * n, -7);
+    std::vector<uint32_t> code_simd(n, 7777), code_scalar(n, 7777);
+    VertexKernelOut screen{};
+    screen.xy = xy_simd.data(), screen.code = code_simd.data();
+    vertexKernel(p, pos.data(), n, screen, true);
+    screen.xy = xy_scalar.data(), screen.code = code_scalar.data();
+    vertexKernel(p, pos.data(), n, screen, false);
+    ASSERT_EQ(xy_simd, xy_scalar) << "trial " << trial;
+    ASSERT_EQ(code_simd, code_scalar) << "trial " << trial;
+    size_t sentinels = 0;
+    for (size_t i = 0; i < n; ++i) {
+      if (scalar.code[i] & (kNeedsClip | kInvalid)) {
+        ++sentinels;
+        ASSERT_EQ(xy_scalar[2 * i], kScreenSentinel) << i;
+        ASSERT_EQ(xy_scalar[2 * i + 1], kScreenSentinel) << i;
+        ASSERT_EQ(code_scalar[i], scalar.code[i]) << i;
+        continue;
+      }
+      ASSERT_EQ(xy_scalar[2 * i], scalar.fx[i]) << i;
+      ASSERT_EQ(xy_scalar[2 * i + 1], scalar.fy[i]) << i;
+      const int32_t fx = scalar.fx[i], fy = scalar.fy[i];
+      const uint32_t side = (fx < 0 ? kOutLeft : 0u) | (fx > 1920 * 256 ? kOutRight : 0u) |
+                            (fy > 1080 * 256 ? kOutBottom : 0u) | (fy < 0 ? kOutTop : 0u);
+      ASSERT_EQ(code_scalar[i], (scalar.code[i] & ~kOutSides) | side) << i;
+    }
+    EXPECT_GT(sentinels, 0u);
   }
 }
 

@@ -43,9 +43,8 @@ using detail::kInvalid;
 using detail::kNeedsClip;
 using detail::kOutFar;
 using detail::kOutNear;
+using detail::kOutSides;
 using detail::kOutVolume;
-constexpr uint32_t kOutSides =
-    detail::kOutLeft | detail::kOutRight | detail::kOutBottom | detail::kOutTop;
 
 // A vertex for clipping: clip position and the attributes clipping interpolates. Vertices made
 // by clipping are kept in this form (with their projection) in their chunk.
@@ -289,6 +288,8 @@ struct Rasterizer::Impl {
       kp.gy = gy;
       kp.half_w = 0.5f * float(width);
       kp.half_h = 0.5f * float(height);
+      kp.width = width;
+      kp.height = height;
       kp.perspective = perspective;
       const Shading shading = call_shading[c];
       const ShadeContext sc = shadeContext(call);
@@ -358,22 +359,10 @@ struct Rasterizer::Impl {
   void positionRange(size_t c, size_t b, size_t e) {
     const float* positions = &calls[c].mesh->positions.data()->x;
     const size_t base = vertex_base[c];
-    KernelScratch& ks = kernel_scratch;
-    ks.resize(e - b);
-    detail::VertexKernelOut screen_only = ks.out();
-    screen_only.zs = nullptr;
-    detail::vertexKernel(call_kp[c], positions + 3 * b, e - b, screen_only, options->simd);
-    for (size_t i = b; i < e; ++i) {
-      const size_t j = i - b;
-      uint32_t code = ks.code[j];
-      ScreenXY p{ks.fx[j], ks.fy[j]};
-      if (code & (kNeedsClip | kInvalid))
-        p = ScreenXY{detail::kScreenSentinel, detail::kScreenSentinel};
-      else
-        code = (code & ~kOutSides) | detail::screenSideCode(p.x, p.y, width, height);
-      verts.xy[base + i] = p;
-      verts.code[base + i] = code;
-    }
+    detail::VertexKernelOut screen{};
+    screen.xy = &verts.xy[base + b].x;
+    screen.code = &verts.code[base + b];
+    detail::vertexKernel(call_kp[c], positions + 3 * b, e - b, screen, options->simd);
   }
 
   // The record of vertex i of call c, after the position pass: the attribute pass's values

@@ -29,6 +29,7 @@ void VertexKernelSimd(const VertexKernelParams& p, const float* HWY_RESTRICT pos
   const V gx = hn::Set(d, p.gx), gy = hn::Set(d, p.gy), hw = hn::Set(d, p.half_w),
           hh = hn::Set(d, p.half_h), one = hn::Set(d, 1.0f), zero = hn::Zero(d),
           sub = hn::Set(d, 256.0f), half = hn::Set(d, 0.5f);
+  const auto width256 = hn::Set(di, p.width * 256), height256 = hn::Set(di, p.height * 256);
   auto bit = [&](auto mask, uint32_t b) {
     return hn::IfThenElseZero(hn::RebindMask(du, mask), hn::Set(du, b));
   };
@@ -75,7 +76,6 @@ void VertexKernelSimd(const VertexKernelParams& p, const float* HWY_RESTRICT pos
         hn::And(hn::And(hn::Eq(hn::Sub(cx, cx), zero), hn::Eq(hn::Sub(cy, cy), zero)),
                 hn::And(hn::Eq(hn::Sub(cz, cz), zero), hn::Eq(hn::Sub(cw, cw), zero)));
     code = hn::IfThenElse(hn::RebindMask(du, finite), code, hn::Set(du, kInvalid));
-    hn::StoreU(code, du, out.code + i);
     // Projection; zero where the vertex needs clipping (as the scalar code), ConvertTo
     // saturating whatever those lanes computed.
     const auto valid =
@@ -84,12 +84,25 @@ void VertexKernelSimd(const VertexKernelParams& p, const float* HWY_RESTRICT pos
     const V sx = hn::Mul(hn::Add(hn::Mul(cx, iw), one), hw);
     const V sy = hn::Mul(hn::Sub(one, hn::Mul(cy, iw)), hh);
     const auto vi = hn::RebindMask(di, valid);
-    hn::StoreU(
-        hn::IfThenElseZero(vi, hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(sx, sub), half)))), di,
-        out.fx + i);
-    hn::StoreU(
-        hn::IfThenElseZero(vi, hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(sy, sub), half)))), di,
-        out.fy + i);
+    const auto fx = hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(sx, sub), half)));
+    const auto fy = hn::ConvertTo(di, hn::Floor(hn::Add(hn::Mul(sy, sub), half)));
+    if (out.xy) {
+      // The screen form (screenForm): the sentinel for vertices that need clipping, side
+      // bits from the screen position for the others.
+      const auto sentinel = hn::Set(di, kScreenSentinel);
+      const auto side = hn::Or(
+          hn::Or(bit(hn::Lt(fx, hn::Zero(di)), kOutLeft), bit(hn::Gt(fx, width256), kOutRight)),
+          hn::Or(bit(hn::Gt(fy, height256), kOutBottom), bit(hn::Lt(fy, hn::Zero(di)), kOutTop)));
+      const auto vu = hn::RebindMask(du, valid);
+      code = hn::IfThenElse(vu, hn::Or(hn::AndNot(hn::Set(du, kOutSides), code), side), code);
+      hn::StoreInterleaved2(hn::IfThenElse(vi, fx, sentinel), hn::IfThenElse(vi, fy, sentinel), di,
+                            out.xy + 2 * i);
+      hn::StoreU(code, du, out.code + i);
+      continue;
+    }
+    hn::StoreU(code, du, out.code + i);
+    hn::StoreU(hn::IfThenElseZero(vi, fx), di, out.fx + i);
+    hn::StoreU(hn::IfThenElseZero(vi, fy), di, out.fy + i);
     if (out.zs) {
       hn::StoreU(hn::IfThenElseZero(valid, hn::Mul(cz, iw)), d, out.zs + i);
       hn::StoreU(hn::IfThenElseZero(valid, p.perspective ? iw : one), d, out.iw + i);

@@ -24,21 +24,6 @@ namespace tessera::detail {
 
 enum : int32_t { kTriKeep = 0, kTriRejected = 1, kTriDegenerate = 2, kTriCulled = 3 };
 
-// The screen x and y of a vertex that needs clipping or is invalid (its outcode says which).
-inline constexpr int32_t kScreenSentinel = INT32_MIN;
-
-// The side bits of the outcode of a vertex inside the guard band, from its fixed-point screen
-// position (8 subpixel bits): beyond x = 0, x = width, y = 0 (top) or y = height (bottom) of
-// the image. A triangle whose three vertices share one of them covers no pixel centre.
-inline uint32_t screenSideCode(int32_t fx, int32_t fy, int32_t width, int32_t height) {
-  uint32_t code = 0;
-  if (fx < 0) code |= kOutLeft;
-  if (fx > width * 256) code |= kOutRight;
-  if (fy > height * 256) code |= kOutBottom;
-  if (fy < 0) code |= kOutTop;
-  return code;
-}
-
 struct SetupKernelParams {
   const int32_t* xy = nullptr;     // per vertex (fx, fy), 8-byte aligned; kScreenSentinel when
                                    // the vertex needs clipping

@@ -27,6 +27,7 @@ enum : uint32_t {
   kInvalid = 1024,  // a non-finite clip coordinate
 };
 inline constexpr uint32_t kOutVolume = 63;
+inline constexpr uint32_t kOutSides = kOutLeft | kOutRight | kOutBottom | kOutTop;
 inline constexpr uint32_t kNeedsClip =
     kOutNear | kOutFar | kGuardLeft | kGuardRight | kGuardBottom | kGuardTop;
 
@@ -35,25 +36,45 @@ struct VertexKernelParams {
   float rot[9];     // world rotation rows
   float scale = 1;  // world = (R p) · s + T
   float trans[3] = {0, 0, 0};
-  float gx = 1, gy = 1;          // guard band: |x_c| ≤ gx w, |y_c| ≤ gy w
-  float half_w = 1, half_h = 1;  // image size / 2
-  bool perspective = true;       // 1/w kept for interpolation (orthographic: 1)
+  float gx = 1, gy = 1;           // guard band: |x_c| ≤ gx w, |y_c| ≤ gy w
+  float half_w = 1, half_h = 1;   // image size / 2
+  int32_t width = 1, height = 1;  // image size (the screen form's side bits)
+  bool perspective = true;        // 1/w kept for interpolation (orthographic: 1)
 };
+
+// The screen x and y of a vertex that needs clipping or is invalid (its outcode says which).
+inline constexpr int32_t kScreenSentinel = INT32_MIN;
+
+// The side bits of the outcode of a vertex inside the guard band, from its fixed-point screen
+// position (8 subpixel bits): beyond x = 0, x = width, y = 0 (top) or y = height (bottom) of
+// the image. A triangle whose three vertices share one of them covers no pixel centre.
+inline uint32_t screenSideCode(int32_t fx, int32_t fy, int32_t width, int32_t height) {
+  uint32_t code = 0;
+  if (fx < 0) code |= kOutLeft;
+  if (fx > width * 256) code |= kOutRight;
+  if (fy > height * 256) code |= kOutBottom;
+  if (fy < 0) code |= kOutTop;
+  return code;
+}
 
 // Structure-of-arrays outputs, n entries each. fx, fy, zs, iw are meaningful only where the
 // code has no kNeedsClip or kInvalid bit. The screen-only form (zs null) writes fx, fy and
-// code alone.
+// code alone; the screen form (zs null, xy set) writes xy and code alone, as the set-up reads
+// them: xy = (fx, fy) pairs, both kScreenSentinel where the vertex needs clipping or is
+// invalid, and the others' outcode side bits from the screen position (screenSideCode).
 struct VertexKernelOut {
   float *cx, *cy, *cz, *cw;  // clip position
   float *wx, *wy, *wz;       // world position
   int32_t *fx, *fy;          // fixed-point screen position (8 subpixel bits)
   float *zs, *iw;            // z′ and 1/w
   uint32_t* code;
+  int32_t* xy = nullptr;  // the screen form
 
   // The outputs of entry i.
   VertexKernelOut at(size_t i) const {
     VertexKernelOut o = *this;
     o.fx += i, o.fy += i, o.code += i;
+    if (xy) o.xy += 2 * i;
     if (zs) {
       o.cx += i, o.cy += i, o.cz += i, o.cw += i, o.wx += i, o.wy += i, o.wz += i;
       o.zs += i, o.iw += i;
@@ -106,12 +127,23 @@ inline void vertexKernelScalarOne(const VertexKernelParams& p, const float* pos,
   if (!(cx - cx == 0 && cy - cy == 0 && cz - cz == 0 && cw - cw == 0)) code = kInvalid;
   *o.code = code;
   if (code & (kNeedsClip | kInvalid)) {
+    if (o.xy) {
+      o.xy[0] = o.xy[1] = kScreenSentinel;
+      return;
+    }
     *o.fx = *o.fy = 0;
     if (o.zs) *o.zs = *o.iw = 0;
     return;
   }
   float zs, iw;
-  projectClip(cx, cy, cz, cw, p.half_w, p.half_h, p.perspective, *o.fx, *o.fy, zs, iw);
+  int32_t fx, fy;
+  projectClip(cx, cy, cz, cw, p.half_w, p.half_h, p.perspective, fx, fy, zs, iw);
+  if (o.xy) {
+    o.xy[0] = fx, o.xy[1] = fy;
+    *o.code = (code & ~kOutSides) | screenSideCode(fx, fy, p.width, p.height);
+    return;
+  }
+  *o.fx = fx, *o.fy = fy;
   if (o.zs) *o.zs = zs, *o.iw = iw;
 }
 
