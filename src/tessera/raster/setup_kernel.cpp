@@ -22,9 +22,7 @@ size_t ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT ind
 #else
   const hn::ScalableTag<int32_t> d;
   const hn::RebindToUnsigned<decltype(d)> du;
-  const hn::Half<decltype(du)> duh;
   const hn::Repartition<int64_t, decltype(d)> d64;
-  const hn::RebindToUnsigned<decltype(d64)> du64;
   using V = hn::Vec<decltype(d)>;
   using VU = hn::Vec<decltype(du)>;
   const size_t lanes = hn::Lanes(d);
@@ -38,11 +36,14 @@ size_t ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT ind
   const int64_t* xy = reinterpret_cast<const int64_t*>(p.xy);
   // Screen positions of `lanes` vertices: two 64-bit gathers of (x, y) pairs, split into x
   // and y lanes in triangle order.
+  // Screen positions of `lanes` vertices: scalar 64-bit loads of the (x, y) pairs (faster
+  // than the gather instructions on the CPU measured, Zen 4), split into x and y lanes.
   auto gather = [&](VU g, V& x, V& y) {
-    const auto lo =
-        hn::GatherIndex(d64, xy, hn::BitCast(d64, hn::PromoteTo(du64, hn::LowerHalf(duh, g))));
-    const auto hi =
-        hn::GatherIndex(d64, xy, hn::BitCast(d64, hn::PromoteTo(du64, hn::UpperHalf(duh, g))));
+    HWY_ALIGN uint32_t at[hn::MaxLanes(du)];
+    HWY_ALIGN int64_t pair[hn::MaxLanes(du)];
+    hn::Store(g, du, at);
+    for (size_t k = 0; k < lanes; ++k) pair[k] = xy[at[k]];
+    const auto lo = hn::Load(d64, pair), hi = hn::Load(d64, pair + lanes / 2);
     x = hn::ConcatEven(d, hn::BitCast(d, hi), hn::BitCast(d, lo));
     y = hn::ConcatOdd(d, hn::BitCast(d, hi), hn::BitCast(d, lo));
   };
