@@ -9,6 +9,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "tessera/core/parallel.h"
 #include "tessera/raster/detail/pixel_kernel.h"
@@ -27,6 +30,28 @@ double msSince(Clock::time_point t0) {
 
 constexpr int64_t kOne = int64_t(1) << kSubpixelBits;  // one pixel in fixed point
 constexpr int64_t kHalf = kOne / 2;
+
+// Copies n bytes to dst with non-temporal (streaming) stores where dst is 16-byte aligned,
+// plain copies for the rest: for frame-buffer rows written once a frame. streamFence() makes
+// them visible (ordered) before the writer's work is handed over.
+void streamCopy(void* dst, const void* src, size_t n) {
+  auto* d = static_cast<uint8_t*>(dst);
+  const auto* s = static_cast<const uint8_t*>(src);
+#if defined(__SSE2__)
+  const size_t head = std::min(n, (16 - (reinterpret_cast<uintptr_t>(d) & 15)) & 15);
+  std::memcpy(d, s, head);
+  d += head, s += head, n -= head;
+  for (; n >= 16; d += 16, s += 16, n -= 16)
+    _mm_stream_si128(reinterpret_cast<__m128i*>(d),
+                     _mm_loadu_si128(reinterpret_cast<const __m128i*>(s)));
+#endif
+  std::memcpy(d, s, n);
+}
+void streamFence() {
+#if defined(__SSE2__)
+  _mm_sfence();
+#endif
+}
 // Guard band: pixels beyond the viewport on each side that need no clipping. With
 // kMaxImageSide it keeps |fixed-point coordinates| < 2^23, so edge-function values (products of
 // two coordinate differences) stay far below 2^53 and everything fits int64 exactly.
@@ -754,11 +779,21 @@ struct Rasterizer::Impl {
   static thread_local std::vector<uint32_t> fill_scratch;
 
   // --- 3. raster ---
+  // The tile being drawn: its depth and colour are tile-local buffers (kTileSize pixels a
+  // row, in cache), copied to the frame buffers when the tile is done.
   struct TileContext {
     int x0, y0;  // tile origin
+    float* depth;
+    uint8_t* color;  // RGBA
     uint64_t shaded = 0;
     std::array<uint64_t, kTileSize> covered{};  // bit x − x0 of row y − y0: pixel written
+    size_t at(int x, int y) const { return size_t(y - y0) * kTileSize + size_t(x - x0); }
   };
+  struct alignas(64) TileBuffers {
+    float depth[kTileSize * kTileSize];
+    uint32_t color[kTileSize * kTileSize];
+  };
+  static thread_local TileBuffers tile_buffers;
   static_assert(kTileSize == 64, "one 64-bit coverage mask per tile row");
 
   RasterVertex vertex(const Chunk& ch, uint32_t v) const {
@@ -771,29 +806,29 @@ struct Rasterizer::Impl {
 
   // A one-pixel Gouraud triangle from the edge values the set-up kept: rasterTriangle's
   // per-pixel arithmetic without its per-triangle set-up (most triangles of dense meshes).
-  void shadeOnePixel(const Chunk& ch, const SetupTri& t, TileContext& tc, uint8_t* image) {
+  void shadeOnePixel(const Chunk& ch, const SetupTri& t, TileContext& tc) {
     const int x = t.x0, y = t.y0;
-    const size_t pix = size_t(y) * size_t(width) + size_t(x);
+    const size_t pix = tc.at(x, y);
     const RasterVertex rv[3] = {vertex(ch, t.v[0]), vertex(ch, t.v[1]), vertex(ch, t.v[2])};
     const float inv_area = 1.0f / float(int64_t(t.e[0]) + t.e[1] + t.e[2]);
     const float l0 = float(t.e[0]) * inv_area, l1 = float(t.e[1]) * inv_area,
                 l2 = float(t.e[2]) * inv_area;
     const float z = interpolateDepth(rv, l0, l1, l2);
     if (calls[t.call].depth_test) {
-      const float dz = depth[pix];
+      const float dz = tc.depth[pix];
       if (reversed ? !(z > dz) : !(z < dz)) return;
     }
-    depth[pix] = z;
+    tc.depth[pix] = z;
     tc.covered[size_t(y - tc.y0)] |= uint64_t(1) << (x - tc.x0);
     ++tc.shaded;
     float b0, b1, b2;
     perspectiveWeights(rv, l0, l1, l2, b0, b1, b2);
-    writeRgba(image + pix * 4, interpolateAttr(rv, b0, b1, b2));
+    writeRgba(tc.color + pix * 4, interpolateAttr(rv, b0, b1, b2));
   }
 
   // One triangle over the part of its box inside tile rectangle [tx0, tx1] × [ty0, ty1].
   void rasterTriangle(const Chunk& ch, const SetupTri& t, int tx0, int ty0, int tx1, int ty1,
-                      TileContext& tc, uint8_t* image) {
+                      TileContext& tc) {
     // Edge k runs from vertex k+1 to vertex k+2 (opposite vertex k): E_k(p) =
     // (b.x − a.x)(p.y − a.y) − (b.y − a.y)(p.x − a.x), ≥ 0 inside (area > 0). Top-left rule
     // (image y down): a pixel centre on an edge is inside when the edge is a left edge (dy < 0)
@@ -872,15 +907,15 @@ struct Rasterizer::Impl {
     // One pixel whose centre the triangle covers (e: the biased edge values there): the scalar
     // reference the SIMD row kernel matches.
     auto shadePixel = [&](int x, int y, const int64_t* e) {
-      const size_t pix = size_t(y) * size_t(width) + size_t(x);
-      if (counts) ++(*counts)[pix];
+      if (counts) ++(*counts)[size_t(y) * size_t(width) + size_t(x)];
+      const size_t pix = tc.at(x, y);
       // Barycentrics from the exact (unbiased) edge values.
       const float l0 = float(e[0] - bias[0]) * inv_area;
       const float l1 = float(e[1] - bias[1]) * inv_area;
       const float l2 = float(e[2] - bias[2]) * inv_area;
       const float z = interpolateDepth(rv, l0, l1, l2);
       if (depth_test) {
-        const float dz = depth[pix];
+        const float dz = tc.depth[pix];
         if (reversed ? !(z > dz) : !(z < dz)) return;
       }
       bool on_wire = false;
@@ -891,7 +926,7 @@ struct Rasterizer::Impl {
         on_wire = d < 0.75f;
         if (call.wireframe && !on_wire) return;
       }
-      depth[pix] = z;
+      tc.depth[pix] = z;
       tc.covered[size_t(y - tc.y0)] |= uint64_t(1) << (x - tc.x0);
       ++tc.shaded;
       Vec3f rgb;
@@ -932,7 +967,7 @@ struct Rasterizer::Impl {
           }
         }
       }
-      writeRgba(image + pix * 4, rgb);
+      writeRgba(tc.color + pix * 4, rgb);
     };
     // A one-pixel box was tested at set-up: the triangle covers that pixel's centre.
     if (t.x0 == t.x1 && t.y0 == t.y1) {
@@ -978,7 +1013,7 @@ struct Rasterizer::Impl {
       }
       pr.depth_test = depth_test;
       pr.reversed = reversed;
-      pr.stride = size_t(width);
+      pr.stride = kTileSize;
     }
 
     // A rectangle of at most kBlockSize² pixels: the edge values at its corner pixel centres
@@ -1010,9 +1045,9 @@ struct Rasterizer::Impl {
         }
         pr.count = cx1 - cx0 + 1;
         pr.rows = cy1 - cy0 + 1;
-        const size_t first = size_t(cy0) * size_t(width) + size_t(cx0);
-        pr.depth = depth.data() + first;
-        pr.color = image + first * 4;
+        const size_t first = tc.at(cx0, cy0);
+        pr.depth = tc.depth + first;
+        pr.color = tc.color + first * 4;
         const uint64_t written = detail::shadePixelRow(pr);
         for (int r = 0; r < pr.rows; ++r) {
           const uint64_t bits = (written >> (8 * r)) & 0xff;
@@ -1049,23 +1084,29 @@ struct Rasterizer::Impl {
     const int tx = int(tile % size_t(tiles_x)), ty = int(tile / size_t(tiles_x));
     const int x0 = tx * kTileSize, y0 = ty * kTileSize;
     const int x1 = std::min(width, x0 + kTileSize) - 1, y1 = std::min(height, y0 + kTileSize) - 1;
-    // Clear the tile's part of the frame buffers (row copies of a cleared tile row). A tile no
-    // triangle reached keeps its depth uncleared until depth() asks for it.
+    // A tile no triangle reached gets the background, and keeps its depth uncleared until
+    // depth() asks for it. The others are drawn in cleared tile-local buffers (in cache; no
+    // frame-buffer clear), then copied out once with streaming stores: the frame buffers
+    // are written once a frame and not read back here.
     bool empty = true;
     for (const Chunk& ch : chunks)
       empty = empty && ch.tile_offset[tile] == ch.tile_offset[tile + 1];
     const size_t row_bytes = size_t(x1 - x0 + 1) * 4;
-    for (int y = y0; y <= y1; ++y) {
-      const size_t row = size_t(y) * size_t(width) + size_t(x0);
-      if (!empty) std::memcpy(depth.data() + row, clear_depth_row.data(), row_bytes);
-      std::memcpy(image + row * 4, clear_color_row.data(), row_bytes);
-    }
     depth_pending[tile] = empty;
     if (empty) {
+      for (int y = y0; y <= y1; ++y)
+        streamCopy(image + (size_t(y) * size_t(width) + size_t(x0)) * 4, clear_color_row.data(),
+                   row_bytes);
+      streamFence();
       tile_shaded[tile] = tile_covered[tile] = 0;
       return;
     }
-    TileContext tc{x0, y0};
+    TileBuffers& buf = tile_buffers;
+    for (int r = 0; r < kTileSize; ++r) {
+      std::memcpy(buf.depth + r * kTileSize, clear_depth_row.data(), sizeof(clear_depth_row));
+      std::memcpy(buf.color + r * kTileSize, clear_color_row.data(), sizeof(clear_color_row));
+    }
+    TileContext tc{x0, y0, buf.depth, reinterpret_cast<uint8_t*>(buf.color)};
     constexpr uint32_t kAhead = 4;
     for (const Chunk& ch : chunks) {
       const uint32_t end = ch.tile_offset[tile + 1];
@@ -1077,11 +1118,17 @@ struct Rasterizer::Impl {
         }
         const SetupTri& t = ch.binned[i];
         if (t.one_pixel && call_one_pixel[t.call])
-          shadeOnePixel(ch, t, tc, image);
+          shadeOnePixel(ch, t, tc);
         else
-          rasterTriangle(ch, t, x0, y0, x1, y1, tc, image);
+          rasterTriangle(ch, t, x0, y0, x1, y1, tc);
       }
     }
+    for (int y = y0; y <= y1; ++y) {
+      const size_t row = size_t(y) * size_t(width) + size_t(x0);
+      streamCopy(depth.data() + row, buf.depth + (y - y0) * kTileSize, row_bytes);
+      streamCopy(image + row * 4, buf.color + (y - y0) * kTileSize, row_bytes);
+    }
+    streamFence();
     tile_shaded[tile] = tc.shaded;
     uint64_t n = 0;
     for (uint64_t row : tc.covered) n += uint64_t(__builtin_popcountll(row));
@@ -1090,6 +1137,7 @@ struct Rasterizer::Impl {
 };
 
 thread_local std::vector<uint32_t> Rasterizer::Impl::fill_scratch;
+thread_local Rasterizer::Impl::TileBuffers Rasterizer::Impl::tile_buffers;
 thread_local Rasterizer::Impl::ClassifyScratch Rasterizer::Impl::classify_scratch;
 thread_local Rasterizer::Impl::KernelScratch Rasterizer::Impl::kernel_scratch;
 
