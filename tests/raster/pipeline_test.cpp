@@ -263,6 +263,64 @@ TEST(RasterPipeline, ImagesAreBitIdenticalForAnyThreadCountAndSimdPath) {
   }
 }
 
+// The fast path for triangles with boxes of ≤ 2 × 2 pixels (set-up coverage, no edge set-up)
+// against the general per-triangle path, which counting the writes forces: the same image
+// and the same write counts, on dense meshes whose tiny triangles straddle tile edges (a
+// grid of 1.6-pixel cells across the corner of four tiles, and dense spheres).
+TEST(RasterPipeline, TinyTrianglePathEqualsTheGeneralPath) {
+  TriangleMesh grid;
+  constexpr int kCells = 30;  // 1.64-pixel cells; vertices at pixel 63.4 across x = y = 64
+  for (int j = 0; j <= kCells; ++j)
+    for (int i = 0; i <= kCells; ++i) {
+      grid.positions.push_back(
+          {-0.682f + 1.4f * float(i) / kCells, -0.682f + 1.4f * float(j) / kCells, 0});
+      grid.normals.push_back({0, 0, 1});
+    }
+  for (int j = 0; j < kCells; ++j)
+    for (int i = 0; i < kCells; ++i) {
+      const uint32_t a = uint32_t(j * (kCells + 1) + i), b = a + 1, c = a + kCells + 1, d = c + 1;
+      grid.addTriangle(a, b, d);
+      grid.addTriangle(a, d, c);
+    }
+  const TriangleMesh dense = *sphere(1, 600, 300);
+  RasterLight light;
+  light.direction = normalize(Vec3f{-1, -1, -1});
+  struct Case {
+    const TriangleMesh* mesh;
+    Camera cam;
+    int copies;
+  };
+  const Case cases[] = {{&grid, viewOf({0, 0, 5}, {0, 0, 0}, 128, 128), 1},
+                        {&dense, viewOf({0.3f, 0.4f, 6}, {0, 0, 0}, 300, 200), 3}};
+  for (const Case& k : cases) {
+    std::vector<DrawCall> calls;
+    for (int i = 0; i < k.copies; ++i) {
+      DrawCall c;
+      c.mesh = k.mesh;
+      c.world = Transform::fromTranslation({1.1f * float(i - k.copies / 2), 0.05f * float(i), 0});
+      c.shading = Shading::kGouraud;
+      c.cull = CullMode::kNone;
+      calls.push_back(c);
+    }
+    for (bool simd : {true, false}) {
+      Rasterizer r;
+      RasterOptions fast, general;
+      fast.simd = general.simd = simd;
+      std::vector<uint16_t> front, back;
+      general.front_counts = &front;
+      general.back_counts = &back;
+      Image a, b;
+      RasterStats sa, sb;
+      ASSERT_TRUE(r.render(k.cam, calls, {&light, 1}, fast, a, &sa).isOk());
+      ASSERT_TRUE(r.render(k.cam, calls, {&light, 1}, general, b, &sb).isOk());
+      ASSERT_EQ(a, b) << "simd " << simd;
+      EXPECT_EQ(sa.pixels_shaded, sb.pixels_shaded);
+      EXPECT_EQ(sa.pixels_covered, sb.pixels_covered);
+      EXPECT_GT(sa.triangles_rasterized, 1000u);
+    }
+  }
+}
+
 // Strips and fans (seed 004 slides 25–26) draw exactly the triangles of the equivalent list:
 // a grid as strips with restarts and a disc as a fan give the same image as their lists.
 TEST(RasterPipeline, StripsAndFansEqualTheirTriangleLists) {

@@ -93,10 +93,11 @@ struct SetupTri {
   uint32_t call;
   bool front;
   Shading shading;
-  // one_pixel: a one-pixel box whose (unbiased) edge functions E_k at the pixel centre, which
-  // the set-up tested, fit int32 and are in e (edge k runs from vertex k+1 to vertex k+2;
-  // E_0 + E_1 + E_2 = twice the area).
-  bool one_pixel;
+  // cover ≠ 0: the box has at most 2 × 2 pixels, the set-up tested their centres, and bit
+  // 2·iy + ix says centre (x0 + ix, y0 + iy) is covered; e holds the (unbiased) edge
+  // functions E_k at the centre of (x0, y0) (edge k runs from vertex k+1 to vertex k+2;
+  // E_0 + E_1 + E_2 = twice the area), and every E_k at the box's centres fits int32.
+  uint8_t cover;
   int32_t e[3];
 };
 constexpr uint32_t kChunkVertex = 0x80000000u;
@@ -246,7 +247,7 @@ struct Rasterizer::Impl {
   std::vector<uint8_t> call_phong_simd;
   std::vector<detail::VertexKernelParams> call_kp;
   std::vector<uint8_t> call_kernel_lighting;  // lit by the light kernel (else shade())
-  std::vector<uint8_t> call_one_pixel;        // one-pixel triangles may take shadeOnePixel
+  std::vector<uint8_t> call_tiny;  // triangles with a tiny box (cover ≠ 0) may take shadeTiny
   VertexArrays verts;
   std::vector<Chunk> chunks;
 
@@ -285,16 +286,16 @@ struct Rasterizer::Impl {
     call_phong_simd.assign(n_calls, 0);
     call_kp.resize(n_calls);
     call_kernel_lighting.assign(n_calls, 0);
-    call_one_pixel.assign(n_calls, 0);
+    call_tiny.assign(n_calls, 0);
     for (size_t c = 0; c < n_calls; ++c) {
       const TriangleMesh& m = *calls[c].mesh;
       vertex_base[c + 1] = vertex_base[c] + m.positions.size();
       // Without vertex normals a mesh is shaded flat (face normals).
       call_shading[c] = m.normals.size() == m.positions.size() ? calls[c].shading : Shading::kFlat;
       call_textured[c] = calls[c].material.texture && m.uvs.size() == m.positions.size();
-      call_one_pixel[c] = call_shading[c] == Shading::kGouraud && !call_textured[c] &&
-                          !calls[c].wireframe && !calls[c].wire_overlay && !options->front_counts &&
-                          !options->back_counts;
+      call_tiny[c] = call_shading[c] == Shading::kGouraud && !call_textured[c] &&
+                     !calls[c].wireframe && !calls[c].wire_overlay && !options->front_counts &&
+                     !options->back_counts;
     }
     verts.resize(vertex_base[n_calls]);
     for (size_t c = 0; c < n_calls; ++c) {
@@ -577,29 +578,44 @@ struct Rasterizer::Impl {
       return;
     }
     const int o1 = area < 0 ? 2 : 1, o2 = area < 0 ? 1 : 2;  // make the area positive
-    int64_t e[3] = {0, 0, 0};
-    if (px0 == px1 && py0 == py1) {
-      // One candidate pixel (most triangles of dense meshes): test its centre now, with the
-      // raster stage's edge functions and top-left rule, so misses are never binned.
+    // A box of at most 2 × 2 pixels (most triangles of dense meshes): test its centres now,
+    // with the raster stage's edge functions and top-left rule, so misses are never binned
+    // and the raster stage shades the covered ones from these values.
+    int64_t e[3] = {0, 0, 0};  // at the centre of pixel (px0, py0)
+    uint8_t cover = 0;         // bit 2·iy + ix: centre (px0 + ix, py0 + iy) covered
+    bool cover_fits = true;    // every value below fits int32 (not so for a clamped huge box)
+    const int32_t bw = px1 - px0, bh = py1 - py0;
+    if (bw <= 1 && bh <= 1) {
       const int64_t cx = int64_t(px0) * kOne + kHalf, cy = int64_t(py0) * kOne + kHalf;
-      // Edge a → b covers the centre: E > 0, or E = 0 on a top or left edge.
-      auto covers = [cx, cy](int64_t ax, int64_t ay, int64_t bx, int64_t by, int64_t& e) {
-        const int64_t ex = bx - ax, ey = by - ay;
-        e = ex * (cy - ay) - ey * (cx - ax);
-        return e > 0 || (e == 0 && (ey < 0 || (ey == 0 && ex > 0)));
-      };
-      const int64_t ax = x[0], ay = y[0], bx = x[o1], by = y[o1], qx = x[o2], qy = y[o2];
-      if (!covers(bx, by, qx, qy, e[0]) || !covers(qx, qy, ax, ay, e[1]) ||
-          !covers(ax, ay, bx, by, e[2])) {
+      // Edges B → C, C → A, A → B of the reordered triangle (A, B, C).
+      const int from[3] = {o1, o2, 0}, to[3] = {o2, 0, o1};
+      int64_t ex[3], ey[3];
+      bool top_left[3];
+      for (int k = 0; k < 3; ++k) {
+        ex[k] = int64_t(x[to[k]]) - x[from[k]];
+        ey[k] = int64_t(y[to[k]]) - y[from[k]];
+        e[k] = ex[k] * (cy - y[from[k]]) - ey[k] * (cx - x[from[k]]);
+        top_left[k] = ey[k] < 0 || (ey[k] == 0 && ex[k] > 0);
+      }
+      constexpr int64_t kLimit = int64_t(1) << 31;
+      for (int iy = 0; iy <= bh; ++iy)
+        for (int ix = 0; ix <= bw; ++ix) {
+          bool in = true;
+          for (int k = 0; k < 3; ++k) {
+            const int64_t val = e[k] + iy * ex[k] * kOne - ix * ey[k] * kOne;
+            cover_fits = cover_fits && val > -kLimit && val < kLimit;
+            in = in && (val > 0 || (val == 0 && top_left[k]));
+          }
+          if (in) cover |= uint8_t(1 << (2 * iy + ix));
+        }
+      if (!cover) {
         ++ch.stats.triangles_degenerate;  // covers no pixel centre
         return;
       }
     }
     SetupTri& s = ch.tris.emplace_back();
-    constexpr int64_t kLimit = int64_t(1) << 31;
-    // E ≥ 0 here (the centre is covered); a clamped box of a huge triangle may not fit.
-    s.one_pixel = px0 == px1 && py0 == py1 && e[0] < kLimit && e[1] < kLimit && e[2] < kLimit;
-    for (int k = 0; k < 3; ++k) s.e[k] = s.one_pixel ? int32_t(e[k]) : 0;
+    s.cover = cover_fits ? cover : 0;
+    for (int k = 0; k < 3; ++k) s.e[k] = s.cover ? int32_t(e[k]) : 0;
     s.x[0] = x[0];
     s.y[0] = y[0];
     s.v[0] = v[0];
@@ -746,7 +762,7 @@ struct Rasterizer::Impl {
         s.call = uint32_t(c);
         s.front = (out.flags[k] & detail::kKeptFront) != 0;
         s.shading = shading;
-        s.one_pixel = s.x0 == s.x1 && s.y0 == s.y1;  // small: its E fit int32
+        s.cover = uint8_t(out.flags[k] >> detail::kKeptCoverShift);  // small: E fit int32
         for (int j = 0; j < 3; ++j) s.e[j] = out.e[j][k];
         ++ch.stats.triangles_rasterized;
       }
@@ -804,26 +820,39 @@ struct Rasterizer::Impl {
     return verts.rv[v];
   }
 
-  // A one-pixel Gouraud triangle from the edge values the set-up kept: rasterTriangle's
-  // per-pixel arithmetic without its per-triangle set-up (most triangles of dense meshes).
-  void shadeOnePixel(const Chunk& ch, const SetupTri& t, TileContext& tc) {
-    const int x = t.x0, y = t.y0;
-    const size_t pix = tc.at(x, y);
+  // A Gouraud triangle with a box of ≤ 2 × 2 pixels, from the coverage and edge values the
+  // set-up kept: rasterTriangle's per-pixel arithmetic without its per-triangle set-up (most
+  // triangles of dense meshes).
+  void shadeTiny(const Chunk& ch, const SetupTri& t, TileContext& tc) {
     const RasterVertex rv[3] = {vertex(ch, t.v[0]), vertex(ch, t.v[1]), vertex(ch, t.v[2])};
     const float inv_area = 1.0f / float(int64_t(t.e[0]) + t.e[1] + t.e[2]);
-    const float l0 = float(t.e[0]) * inv_area, l1 = float(t.e[1]) * inv_area,
-                l2 = float(t.e[2]) * inv_area;
-    const float z = interpolateDepth(rv, l0, l1, l2);
-    if (calls[t.call].depth_test) {
-      const float dz = tc.depth[pix];
-      if (reversed ? !(z > dz) : !(z < dz)) return;
+    const bool depth_test = calls[t.call].depth_test;
+    constexpr int kFrom[3] = {1, 2, 0}, kTo[3] = {2, 0, 1};  // edge k: vertex k+1 → k+2
+    for (uint32_t bits = t.cover; bits; bits &= bits - 1) {
+      const int bit = __builtin_ctz(bits), ix = bit & 1, iy = bit >> 1;
+      int32_t e[3];
+      for (int k = 0; k < 3; ++k)
+        e[k] = t.e[k] + iy * (t.x[kTo[k]] - t.x[kFrom[k]]) * int32_t(kOne) -
+               ix * (t.y[kTo[k]] - t.y[kFrom[k]]) * int32_t(kOne);
+      const int x = t.x0 + ix, y = t.y0 + iy;
+      // A box on a tile edge is binned to each tile it touches: shade this tile's part.
+      if (unsigned(x - tc.x0) >= unsigned(kTileSize) || unsigned(y - tc.y0) >= unsigned(kTileSize))
+        continue;
+      const size_t pix = tc.at(x, y);
+      const float l0 = float(e[0]) * inv_area, l1 = float(e[1]) * inv_area,
+                  l2 = float(e[2]) * inv_area;
+      const float z = interpolateDepth(rv, l0, l1, l2);
+      if (depth_test) {
+        const float dz = tc.depth[pix];
+        if (reversed ? !(z > dz) : !(z < dz)) continue;
+      }
+      tc.depth[pix] = z;
+      tc.covered[size_t(y - tc.y0)] |= uint64_t(1) << (x - tc.x0);
+      ++tc.shaded;
+      float b0, b1, b2;
+      perspectiveWeights(rv, l0, l1, l2, b0, b1, b2);
+      writeRgba(tc.color + pix * 4, interpolateAttr(rv, b0, b1, b2));
     }
-    tc.depth[pix] = z;
-    tc.covered[size_t(y - tc.y0)] |= uint64_t(1) << (x - tc.x0);
-    ++tc.shaded;
-    float b0, b1, b2;
-    perspectiveWeights(rv, l0, l1, l2, b0, b1, b2);
-    writeRgba(tc.color + pix * 4, interpolateAttr(rv, b0, b1, b2));
   }
 
   // One triangle over the part of its box inside tile rectangle [tx0, tx1] × [ty0, ty1].
@@ -1117,8 +1146,8 @@ struct Rasterizer::Impl {
             if (!(v & kChunkVertex)) __builtin_prefetch(&verts.rv[v]);
         }
         const SetupTri& t = ch.binned[i];
-        if (t.one_pixel && call_one_pixel[t.call])
-          shadeOnePixel(ch, t, tc);
+        if (t.cover && call_tiny[t.call])
+          shadeTiny(ch, t, tc);
         else
           rasterTriangle(ch, t, x0, y0, x1, y1, tc);
       }

@@ -85,24 +85,42 @@ size_t ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT ind
     const V py0 = hn::Max(zero, hn::Add(hn::ShiftRight<8>(hn::Sub(ymin, c129)), onev));
     const V py1 = hn::Min(h1, hn::ShiftRight<8>(hn::Sub(ymax, c128)));
     auto empty = hn::Or(hn::Gt(px0, px1), hn::Gt(py0, py1));
-    // One candidate pixel: its centre tested as the scalar set-up does (vertices ordered to a
-    // positive area, edges B→C, C→A, A→B, top-left rule); all values < 2^24 here, exact.
-    const auto single = hn::And(hn::Eq(px0, px1), hn::Eq(py0, py1));
-    V edge[3] = {zero, zero, zero};  // at the centre, for one-pixel boxes
-    if (!hn::AllFalse(d, single)) {
+    // A box of at most 2 × 2 pixels: its centres tested as the scalar set-up does (vertices
+    // ordered to a positive area, edges B→C, C→A, A→B, top-left rule; all values < 2^24
+    // here, exact). Bit 2·iy + ix of `cover`: centre (px0 + ix, py0 + iy) covered; none
+    // covered → the triangle covers no pixel centre.
+    const V bw = hn::Sub(px1, px0), bh = hn::Sub(py1, py0), two = hn::Set(d, 2);
+    const auto tiny = hn::AndNot(empty, hn::And(hn::Lt(bw, two), hn::Lt(bh, two)));
+    V edge[3] = {zero, zero, zero};  // at the centre of pixel (px0, py0), for tiny boxes
+    V cover = zero;
+    if (!hn::AllFalse(d, tiny)) {
       const V cx = hn::Add(hn::ShiftLeft<8>(px0), c128), cy = hn::Add(hn::ShiftLeft<8>(py0), c128);
       const V bx = hn::IfThenElse(ccw, x2, x1), by = hn::IfThenElse(ccw, y2, y1);
       const V qx = hn::IfThenElse(ccw, x1, x2), qy = hn::IfThenElse(ccw, y1, y2);
-      auto covers = [&](V ax, V ay, V ex_to, V ey_to, V& e) {
-        const V ex = hn::Sub(ex_to, ax), ey = hn::Sub(ey_to, ay);
-        e = hn::Sub(hn::Mul(ex, hn::Sub(cy, ay)), hn::Mul(ey, hn::Sub(cx, ax)));
-        const auto top_left = hn::Or(hn::Lt(ey, zero), hn::And(hn::Eq(ey, zero), hn::Gt(ex, zero)));
-        return hn::Or(hn::Gt(e, zero), hn::And(hn::Eq(e, zero), top_left));
-      };
-      const auto inside =
-          hn::And(hn::And(covers(bx, by, qx, qy, edge[0]), covers(qx, qy, x0, y0, edge[1])),
-                  covers(x0, y0, bx, by, edge[2]));
-      empty = hn::Or(empty, hn::AndNot(inside, single));
+      const V from_x[3] = {bx, qx, x0}, from_y[3] = {by, qy, y0};
+      const V to_x[3] = {qx, x0, bx}, to_y[3] = {qy, y0, by};
+      V step_x[3], step_y[3];  // per pixel right, per pixel down
+      hn::Mask<decltype(d)> top_left[3];
+      for (int k = 0; k < 3; ++k) {
+        const V ex = hn::Sub(to_x[k], from_x[k]), ey = hn::Sub(to_y[k], from_y[k]);
+        edge[k] = hn::Sub(hn::Mul(ex, hn::Sub(cy, from_y[k])), hn::Mul(ey, hn::Sub(cx, from_x[k])));
+        step_x[k] = hn::Neg(hn::ShiftLeft<8>(ey));
+        step_y[k] = hn::ShiftLeft<8>(ex);
+        top_left[k] = hn::Or(hn::Lt(ey, zero), hn::And(hn::Eq(ey, zero), hn::Gt(ex, zero)));
+      }
+      for (int iy = 0; iy < 2; ++iy)
+        for (int ix = 0; ix < 2; ++ix) {
+          auto in = hn::And(hn::Gt(bw, hn::Set(d, ix - 1)), hn::Gt(bh, hn::Set(d, iy - 1)));
+          for (int k = 0; k < 3; ++k) {
+            V e = edge[k];
+            if (ix) e = hn::Add(e, step_x[k]);
+            if (iy) e = hn::Add(e, step_y[k]);
+            in = hn::And(in, hn::Or(hn::Gt(e, zero), hn::And(hn::Eq(e, zero), top_left[k])));
+          }
+          cover = hn::Or(cover, hn::IfThenElseZero(in, hn::Set(d, 1 << (2 * iy + ix))));
+        }
+      cover = hn::IfThenElseZero(tiny, cover);
+      empty = hn::Or(empty, hn::And(tiny, hn::Eq(cover, zero)));
     }
     // The scalar order of decisions: rejected, degenerate area, culled, empty box.
     const auto is_rejected = rejected;
@@ -128,7 +146,8 @@ size_t ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT ind
     put(hn::Add(iota, hn::Set(d, int32_t(t))), reinterpret_cast<int32_t*>(out.keep));
     const auto survivor = hn::And(kept_mask, decided);
     const V flags =
-        hn::Or(hn::IfThenElseZero(survivor, onev), hn::IfThenElseZero(front, hn::Set(d, 2)));
+        hn::Or(hn::Or(hn::IfThenElseZero(survivor, onev), hn::IfThenElseZero(front, hn::Set(d, 2))),
+               hn::ShiftLeft<kKeptCoverShift>(cover));
     put(flags, reinterpret_cast<int32_t*>(out.flags));
     if (!hn::AllFalse(d, survivor)) {
       const auto ccw_u = hn::RebindMask(du, ccw);

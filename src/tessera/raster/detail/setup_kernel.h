@@ -79,15 +79,18 @@ struct ClassifyCounts {
 // count + kClassifyPadding entries (whole vectors are stored).
 inline constexpr size_t kClassifyPadding = 64;
 enum : uint32_t { kKeptDecided = 1, kKeptFront = 2 };
+inline constexpr int kKeptCoverShift = 2;  // flags >> 2: the cover bits of a tiny box
 struct ClassifyOut {
   uint32_t* keep;   // triangle number t
   uint32_t* flags;  // kKeptDecided: the SIMD pass set the triangle up (fields below); else the
-                    // scalar set-up must. kKeptFront: it faces the viewer (decided ones).
+                    // scalar set-up must. kKeptFront: it faces the viewer; bits from
+                    // kKeptCoverShift: the covered centres of a box of ≤ 2 × 2 pixels
+                    // (SetupTri::cover) (decided ones).
   // Decided ones: the set-up record, vertices ordered to a positive area.
   int32_t *x[3], *y[3];
   uint32_t* v[3];           // vertex numbers, base included
   uint32_t *box_x, *box_y;  // pixel box: first | last << 16
-  int32_t* e[3];            // one-pixel boxes: the edge values at the centre (SetupTri::e)
+  int32_t* e[3];            // boxes of ≤ 2 × 2: the edge values at the first centre
 };
 
 // Triangle t by the scalar classification: counted, or appended to the kept ones for the
