@@ -48,6 +48,7 @@ size_t ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT ind
     y = hn::ConcatOdd(d, hn::BitCast(d, hi), hn::BitCast(d, lo));
   };
   size_t t = 0, kept = 0;
+  size_t n_rejected = 0, n_degenerate = 0, n_culled = 0;  // in registers, not through `counts`
   for (; t + lanes <= count; t += lanes) {
     VU i0, i1, i2;
     hn::LoadInterleaved3(du, indices + 3 * t, i0, i1, i2);
@@ -90,7 +91,9 @@ size_t ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT ind
     // here, exact). Bit 2·iy + ix of `cover`: centre (px0 + ix, py0 + iy) covered; none
     // covered → the triangle covers no pixel centre.
     const V bw = hn::Sub(px1, px0), bh = hn::Sub(py1, py0), two = hn::Set(d, 2);
-    const auto tiny = hn::AndNot(empty, hn::And(hn::Lt(bw, two), hn::Lt(bh, two)));
+    // (Only lanes that may survive: culled and zero-area ones need no coverage.)
+    const auto tiny = hn::AndNot(hn::Or(empty, hn::Or(culled, degenerate)),
+                                 hn::And(hn::Lt(bw, two), hn::Lt(bh, two)));
     V edge[3] = {zero, zero, zero};  // at the centre of pixel (px0, py0), for tiny boxes
     V cover = zero;
     if (!hn::AllFalse(d, tiny)) {
@@ -131,9 +134,9 @@ size_t ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT ind
         hn::AndNot(is_rejected, hn::And(decided, hn::AndNot(hn::Or(degenerate, culled), empty)));
     const auto kept_mask =
         hn::Not(hn::Or(hn::Or(is_rejected, is_degenerate), hn::Or(is_culled, is_empty)));
-    counts.rejected += hn::CountTrue(d, is_rejected);
-    counts.degenerate += hn::CountTrue(d, is_degenerate) + hn::CountTrue(d, is_empty);
-    counts.culled += hn::CountTrue(d, is_culled);
+    n_rejected += hn::CountTrue(d, is_rejected);
+    n_degenerate += hn::CountTrue(d, is_degenerate) + hn::CountTrue(d, is_empty);
+    n_culled += hn::CountTrue(d, is_culled);
     // The kept lanes, compressed in registers and stored whole (the arrays have room for a
     // vector beyond `count`; the memory form of the compress instruction is microcoded and
     // slow on some CPUs, Zen 4): the triangle number, and for the decided survivors their
@@ -167,6 +170,9 @@ size_t ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT ind
     }
     kept += hn::CountTrue(d, kept_mask);
   }
+  counts.rejected += n_rejected;
+  counts.degenerate += n_degenerate;
+  counts.culled += n_culled;
   for (; t < count; ++t) classifyOneScalar(p, indices, uint32_t(t), out, kept, counts);
   return kept;
 #endif
