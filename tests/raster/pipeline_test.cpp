@@ -263,25 +263,30 @@ TEST(RasterPipeline, ImagesAreBitIdenticalForAnyThreadCountAndSimdPath) {
   }
 }
 
-// The fast path for triangles with boxes of ≤ 2 × 2 pixels (set-up coverage, no edge set-up)
-// against the general per-triangle path, which counting the writes forces: the same image
-// and the same write counts, on dense meshes whose tiny triangles straddle tile edges (a
-// grid of 1.6-pixel cells across the corner of four tiles, and dense spheres).
+// The fast paths for small triangles (boxes of ≤ 2 × 2 pixels: coverage from set-up; ≤ 4 × 4:
+// coverage in int32 at raster) against the general per-triangle path, which counting the
+// writes forces: the same image and the same write counts, on grids of 1.6- and 3.8-pixel
+// cells across the corner of four tiles and on dense spheres.
 TEST(RasterPipeline, TinyTrianglePathEqualsTheGeneralPath) {
-  TriangleMesh grid;
-  constexpr int kCells = 30;  // 1.64-pixel cells; vertices at pixel 63.4 across x = y = 64
-  for (int j = 0; j <= kCells; ++j)
-    for (int i = 0; i <= kCells; ++i) {
-      grid.positions.push_back(
-          {-0.682f + 1.4f * float(i) / kCells, -0.682f + 1.4f * float(j) / kCells, 0});
-      grid.normals.push_back({0, 0, 1});
-    }
-  for (int j = 0; j < kCells; ++j)
-    for (int i = 0; i < kCells; ++i) {
-      const uint32_t a = uint32_t(j * (kCells + 1) + i), b = a + 1, c = a + kCells + 1, d = c + 1;
-      grid.addTriangle(a, b, d);
-      grid.addTriangle(a, d, c);
-    }
+  // A square of n × n cells at z = 0 whose vertex at world (−0.017, −0.017) lands at pixel
+  // 63.4 of the view below, so cells straddle the tile edges x = 64 and y = 64.
+  auto grid = [](int n) {
+    TriangleMesh m;
+    const float cell = 1.4f / float(n), first = -0.017f - cell * float(n / 2);
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        m.positions.push_back({first + cell * float(i), first + cell * float(j), 0});
+        m.normals.push_back({0, 0, 1});
+      }
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const uint32_t a = uint32_t(j * (n + 1) + i), b = a + 1, c = a + uint32_t(n) + 1, d = c + 1;
+        m.addTriangle(a, b, d);
+        m.addTriangle(a, d, c);
+      }
+    return m;
+  };
+  const TriangleMesh fine = grid(30), coarse = grid(13);  // 1.6- and 3.8-pixel cells
   const TriangleMesh dense = *sphere(1, 600, 300);
   RasterLight light;
   light.direction = normalize(Vec3f{-1, -1, -1});
@@ -290,7 +295,8 @@ TEST(RasterPipeline, TinyTrianglePathEqualsTheGeneralPath) {
     Camera cam;
     int copies;
   };
-  const Case cases[] = {{&grid, viewOf({0, 0, 5}, {0, 0, 0}, 128, 128), 1},
+  const Case cases[] = {{&fine, viewOf({0, 0, 5}, {0, 0, 0}, 128, 128), 1},
+                        {&coarse, viewOf({0, 0, 5}, {0, 0, 0}, 128, 128), 1},
                         {&dense, viewOf({0.3f, 0.4f, 6}, {0, 0, 0}, 300, 200), 3}};
   for (const Case& k : cases) {
     std::vector<DrawCall> calls;
@@ -316,7 +322,7 @@ TEST(RasterPipeline, TinyTrianglePathEqualsTheGeneralPath) {
       ASSERT_EQ(a, b) << "simd " << simd;
       EXPECT_EQ(sa.pixels_shaded, sb.pixels_shaded);
       EXPECT_EQ(sa.pixels_covered, sb.pixels_covered);
-      EXPECT_GT(sa.triangles_rasterized, 1000u);
+      EXPECT_GT(sa.triangles_rasterized, 300u);
     }
   }
 }

@@ -824,15 +824,57 @@ struct Rasterizer::Impl {
   // set-up kept: rasterTriangle's per-pixel arithmetic without its per-triangle set-up (most
   // triangles of dense meshes).
   void shadeTiny(const Chunk& ch, const SetupTri& t, TileContext& tc) {
+    // The 2 × 2 cover bits in the 4-wide layout of shadeCovered.
+    const uint32_t cover = (t.cover & 3u) | ((t.cover & 12u) << 2);
+    shadeCovered(ch, t, tc, cover, t.e);
+  }
+
+  // A Gouraud triangle with a box of ≤ 4 × 4 pixels and edge vectors below 2^14 subpixels:
+  // its coverage here in int32 (exact at that size), then shadeCovered.
+  bool shadeSmall(const Chunk& ch, const SetupTri& t, TileContext& tc) {
+    constexpr int kFrom[3] = {1, 2, 0}, kTo[3] = {2, 0, 1};  // edge k: vertex k+1 → k+2
+    int32_t ex[3], ey[3], e[3];
+    const int32_t cx = t.x0 * int32_t(kOne) + int32_t(kHalf);
+    const int32_t cy = t.y0 * int32_t(kOne) + int32_t(kHalf);
+    for (int k = 0; k < 3; ++k) {
+      ex[k] = t.x[kTo[k]] - t.x[kFrom[k]];
+      ey[k] = t.y[kTo[k]] - t.y[kFrom[k]];
+      if (ex[k] >= (1 << 14) || ex[k] <= -(1 << 14) || ey[k] >= (1 << 14) || ey[k] <= -(1 << 14))
+        return false;
+    }
+    // The box is within 1 pixel of the vertices' bounding box, so |centre − vertex| < 2^14
+    // too and every product below is < 2^28.
+    for (int k = 0; k < 3; ++k) e[k] = ex[k] * (cy - t.y[kFrom[k]]) - ey[k] * (cx - t.x[kFrom[k]]);
+    uint32_t cover = 0;
+    const int w = t.x1 - t.x0, h = t.y1 - t.y0;
+    for (int iy = 0; iy <= h; ++iy)
+      for (int ix = 0; ix <= w; ++ix) {
+        bool in = true;
+        for (int k = 0; k < 3; ++k) {
+          const int32_t v = e[k] + iy * ex[k] * int32_t(kOne) - ix * ey[k] * int32_t(kOne);
+          const bool top_left = ey[k] < 0 || (ey[k] == 0 && ex[k] > 0);
+          in = in && (v > 0 || (v == 0 && top_left));
+        }
+        cover |= uint32_t(in) << (4 * iy + ix);
+      }
+    shadeCovered(ch, t, tc, cover, e);
+    return true;
+  }
+
+  // Shades the covered centres of a small box: bit 4·iy + ix of `cover` is centre
+  // (x0 + ix, y0 + iy), e the (unbiased) edge functions at the centre of (x0, y0).
+  // rasterTriangle's per-pixel arithmetic without its per-triangle set-up.
+  void shadeCovered(const Chunk& ch, const SetupTri& t, TileContext& tc, uint32_t cover,
+                    const int32_t e00[3]) {
     const RasterVertex rv[3] = {vertex(ch, t.v[0]), vertex(ch, t.v[1]), vertex(ch, t.v[2])};
-    const float inv_area = 1.0f / float(int64_t(t.e[0]) + t.e[1] + t.e[2]);
+    const float inv_area = 1.0f / float(int64_t(e00[0]) + e00[1] + e00[2]);
     const bool depth_test = calls[t.call].depth_test;
     constexpr int kFrom[3] = {1, 2, 0}, kTo[3] = {2, 0, 1};  // edge k: vertex k+1 → k+2
-    for (uint32_t bits = t.cover; bits; bits &= bits - 1) {
-      const int bit = __builtin_ctz(bits), ix = bit & 1, iy = bit >> 1;
+    for (uint32_t bits = cover; bits; bits &= bits - 1) {
+      const int bit = __builtin_ctz(bits), ix = bit & 3, iy = bit >> 2;
       int32_t e[3];
       for (int k = 0; k < 3; ++k)
-        e[k] = t.e[k] + iy * (t.x[kTo[k]] - t.x[kFrom[k]]) * int32_t(kOne) -
+        e[k] = e00[k] + iy * (t.x[kTo[k]] - t.x[kFrom[k]]) * int32_t(kOne) -
                ix * (t.y[kTo[k]] - t.y[kFrom[k]]) * int32_t(kOne);
       const int x = t.x0 + ix, y = t.y0 + iy;
       // A box on a tile edge is binned to each tile it touches: shade this tile's part.
@@ -1148,7 +1190,8 @@ struct Rasterizer::Impl {
         const SetupTri& t = ch.binned[i];
         if (t.cover && call_tiny[t.call])
           shadeTiny(ch, t, tc);
-        else
+        else if (!(call_tiny[t.call] && t.x1 - t.x0 < 4 && t.y1 - t.y0 < 4 &&
+                   shadeSmall(ch, t, tc)))
           rasterTriangle(ch, t, x0, y0, x1, y1, tc);
       }
     }
