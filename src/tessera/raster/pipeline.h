@@ -5,18 +5,22 @@
 //
 // A frame, in stages (each reads arrays and writes arrays; times in RasterStats):
 //  1. vertex: every draw call's vertices to clip space (world = ⟨sR∣T⟩ · model, clip =
-//     projection · view · world) and, for Gouraud, lit per vertex in world space.
+//     projection · view · world), projected to fixed-point screen positions with outcodes; after
+//     set-up, the vertices of the binned triangles only get their raster records (z′, 1/w,
+//     world position, and for Gouraud the colour lit per vertex in world space).
 //  2. set-up: per triangle, trivial reject against the clip volume, homogeneous clipping against
 //     the near plane always, the far plane, and the sides only outside a guard band (so huge and
 //     behind-the-eye triangles come out right); perspective divide; snap to fixed point with
-//     kSubpixelBits; back-face culling by the sign of the fixed-point area; binning to the
-//     kTileSize × kTileSize tiles its bounding box touches.
+//     kSubpixelBits; back-face culling by the sign of the fixed-point area; the centres of boxes
+//     of ≤ 2 × 2 pixels tested (misses dropped); binning to the kTileSize × kTileSize tiles its
+//     bounding box touches.
 //  3. raster: each tile is owned by one thread, which walks the triangles binned to it in
-//     submission order (draw call order, then triangle order): 8×8 blocks are trivially rejected
-//     or accepted from the edge functions at their corners, the rest tested per pixel; the
+//     submission order (draw call order, then triangle order) in tile-local depth and colour
+//     buffers: 8×8 blocks are trivially rejected or accepted from the edge functions at their
+//     corners, the rest tested per pixel (small Gouraud triangles from their coverage bits); the
 //     top-left rule decides pixels on an edge, so a pixel on an edge shared by two triangles is
 //     drawn exactly once; depth test on a float z-buffer holding the camera's z′; perspective-
-//     correct attributes; shading; write.
+//     correct attributes; shading; write. The finished tile is streamed to the frame buffers.
 //
 // Determinism. Coverage is decided in exact integer arithmetic; depth and every attribute are
 // computed per pixel from per-triangle values by one fixed formula (no incremental float sums,

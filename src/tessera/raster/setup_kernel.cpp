@@ -111,17 +111,19 @@ size_t ClassifySimd(const SetupKernelParams& p, const uint32_t* HWY_RESTRICT ind
         step_y[k] = hn::ShiftLeft<8>(ex);
         top_left[k] = hn::Or(hn::Lt(ey, zero), hn::And(hn::Eq(ey, zero), hn::Gt(ex, zero)));
       }
-      for (int iy = 0; iy < 2; ++iy)
-        for (int ix = 0; ix < 2; ++ix) {
-          auto in = hn::And(hn::Gt(bw, hn::Set(d, ix - 1)), hn::Gt(bh, hn::Set(d, iy - 1)));
-          for (int k = 0; k < 3; ++k) {
-            V e = edge[k];
-            if (ix) e = hn::Add(e, step_x[k]);
-            if (iy) e = hn::Add(e, step_y[k]);
-            in = hn::And(in, hn::Or(hn::Gt(e, zero), hn::And(hn::Eq(e, zero), top_left[k])));
-          }
-          cover = hn::Or(cover, hn::IfThenElseZero(in, hn::Set(d, 1 << (2 * iy + ix))));
+      // The other three centres only when some lane's box has them (mostly one pixel).
+      const int centres = hn::AllFalse(d, hn::And(tiny, hn::Gt(hn::Or(bw, bh), zero))) ? 1 : 4;
+      for (int c = 0; c < centres; ++c) {
+        const int ix = c & 1, iy = c >> 1;
+        auto in = hn::And(hn::Gt(bw, hn::Set(d, ix - 1)), hn::Gt(bh, hn::Set(d, iy - 1)));
+        for (int k = 0; k < 3; ++k) {
+          V e = edge[k];
+          if (ix) e = hn::Add(e, step_x[k]);
+          if (iy) e = hn::Add(e, step_y[k]);
+          in = hn::And(in, hn::Or(hn::Gt(e, zero), hn::And(hn::Eq(e, zero), top_left[k])));
         }
+        cover = hn::Or(cover, hn::IfThenElseZero(in, hn::Set(d, 1 << (2 * iy + ix))));
+      }
       cover = hn::IfThenElseZero(tiny, cover);
       empty = hn::Or(empty, hn::And(tiny, hn::Eq(cover, zero)));
     }
