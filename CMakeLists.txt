@@ -84,9 +84,10 @@ tessera_module(visibility DEPS core geometry mesh scene)
 tessera_module(raster DEPS core geometry mesh scene LIBS hwy::hwy)
 target_link_libraries(tessera_raster PRIVATE nlohmann_json::nlohmann_json)
 tessera_module(render DEPS core geometry mesh scene visibility raster)
+tessera_module(collision DEPS core geometry mesh)
 
 # Every module, for the programs at the top (the CLI, benchmarks, fuzzers).
-set(TESSERA_MODULES core geometry mesh scene visibility raster render)
+set(TESSERA_MODULES core geometry mesh scene visibility raster render collision)
 
 # Mesa's software OpenGL (OSMesa, libosmesa6-dev): the independent reference of the raster
 # tests (tests/peers) and the llvmpipe peer benchmark; never linked into the library.

@@ -1,0 +1,212 @@
+// See obb_tree.h.
+#include "tessera/collision/obb_tree.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "tessera/geometry/obb_fit.h"
+#include "tessera/geometry/separating_axis.h"
+
+namespace tessera {
+
+namespace {
+
+struct Builder {
+  const ObbTreeOptions& options;
+  std::vector<Triangle3d>& tris;
+  std::vector<uint32_t>& ids;
+  std::vector<ObbTree::Node>& nodes;
+  std::vector<Vec3d> points;  // scratch
+
+  Obbd fit(uint32_t first, uint32_t count) {
+    points.clear();
+    for (uint32_t i = first; i < first + count; ++i)
+      for (const Vec3d& v : tris[i].v) points.push_back(v);
+    return fitObb(points);
+  }
+
+  // Node `index` over triangles [first, first + count): fit its box, then split the
+  // triangles by their centroids projected on the box's longest axis (at the mean or the
+  // median), trying the other axes when one side would be empty, and halving by count when
+  // every centroid projects to one value. An explicit stack, not recursion: a skewed mesh
+  // may give a deep tree.
+  void build(uint32_t root_first, uint32_t root_count) {
+    struct Task {
+      uint32_t index, first, count;
+    };
+    std::vector<Task> tasks{{0, root_first, root_count}};
+    while (!tasks.empty()) {
+      const Task task = tasks.back();
+      tasks.pop_back();
+      const uint32_t index = task.index, first = task.first, count = task.count;
+      const Obbd box = fit(first, count);
+      nodes[index].box = box;
+      if (count <= options.leaf_triangles) {
+        nodes[index].first = first;
+        nodes[index].count = count;
+        continue;
+      }
+      const uint32_t mid = split(box, first, count);
+      const uint32_t child = uint32_t(nodes.size());
+      nodes[index].child = child;
+      nodes.emplace_back();
+      nodes.emplace_back();
+      tasks.push_back({child + 1, mid, first + count - mid});
+      tasks.push_back({child, first, mid - first});
+    }
+  }
+
+  // Reorders [first, first + count) into two non-empty runs; returns where the second starts.
+  uint32_t split(const Obbd& box, uint32_t first, uint32_t count) {
+    int order[3] = {0, 1, 2};
+    std::sort(order, order + 3, [&](int i, int j) { return box.extent[i] > box.extent[j]; });
+    auto key = [&](uint32_t i, int axis) { return dot(box.axis[axis], tris[i].centroid()); };
+    for (int axis : order) {
+      double at;
+      if (options.split == ObbSplit::kMedian) {
+        std::vector<double> keys(count);
+        for (uint32_t k = 0; k < count; ++k) keys[k] = key(first + k, axis);
+        std::nth_element(keys.begin(), keys.begin() + count / 2, keys.end());
+        at = keys[count / 2];
+      } else {
+        at = 0;
+        for (uint32_t i = first; i < first + count; ++i) at += key(i, axis);
+        at /= double(count);
+      }
+      const uint32_t mid = partition(first, count, [&](uint32_t i) { return key(i, axis) < at; });
+      if (mid > first && mid < first + count) return mid;
+    }
+    return first + count / 2;  // every centroid projects to one value on every axis
+  }
+
+  // Stable partition of [first, first + count) by `left`; returns the first right index.
+  template <typename Pred>
+  uint32_t partition(uint32_t first, uint32_t count, Pred left) {
+    std::vector<uint32_t> order(count);
+    uint32_t n_left = 0;
+    for (uint32_t k = 0; k < count; ++k) n_left += left(first + k) ? 1 : 0;
+    uint32_t l = 0, r = n_left;
+    for (uint32_t k = 0; k < count; ++k) order[left(first + k) ? l++ : r++] = first + k;
+    std::vector<Triangle3d> t(count);
+    std::vector<uint32_t> id(count);
+    for (uint32_t k = 0; k < count; ++k) {
+      t[k] = tris[order[k]];
+      id[k] = ids[order[k]];
+    }
+    std::copy(t.begin(), t.end(), tris.begin() + first);
+    std::copy(id.begin(), id.end(), ids.begin() + first);
+    return first + n_left;
+  }
+};
+
+Obbd transformed(const Obbd& b, const Pose& p) {
+  Obbd o = b;
+  o.center = p.rotation * b.center + p.translation;
+  for (int i = 0; i < 3; ++i) o.axis[i] = p.rotation * b.axis[i];
+  return o;
+}
+
+Triangle3d transformed(const Triangle3d& t, const Pose& p) {
+  Triangle3d o;
+  for (int i = 0; i < 3; ++i) o.v[i] = p.rotation * t.v[i] + p.translation;
+  return o;
+}
+
+// b's pose relative to a's frame: x_a = Ra^T (Rb x + tb − ta).
+Pose relative(const Pose& pa, const Pose& pb) {
+  const Mat3<double> rt = transpose(pa.rotation);
+  return {rt * pb.rotation, rt * (pb.translation - pa.translation)};
+}
+
+// The double recursion: visits pairs (node of a, node of b) whose boxes overlap, descending
+// the node with the larger box (by its largest extent), and calls leaf(ia, ib) for leaf
+// pairs; leaf returns true to stop.
+template <typename Leaf>
+void descend(const ObbTree& a, const ObbTree& b, const Pose& rel, Leaf&& leaf) {
+  if (a.empty() || b.empty()) return;
+  std::vector<std::pair<uint32_t, uint32_t>> stack{{0, 0}};
+  while (!stack.empty()) {
+    const auto [ia, ib] = stack.back();
+    stack.pop_back();
+    const ObbTree::Node& na = a.nodes()[ia];
+    const ObbTree::Node& nb = b.nodes()[ib];
+    if (!testIntersection(na.box, transformed(nb.box, rel))) continue;
+    if (na.isLeaf() && nb.isLeaf()) {
+      if (leaf(na, nb)) return;
+      continue;
+    }
+    const double ea = std::max({na.box.extent.x, na.box.extent.y, na.box.extent.z});
+    const double eb = std::max({nb.box.extent.x, nb.box.extent.y, nb.box.extent.z});
+    if (!na.isLeaf() && (nb.isLeaf() || ea >= eb)) {
+      stack.emplace_back(na.child + 1, ib);
+      stack.emplace_back(na.child, ib);
+    } else {
+      stack.emplace_back(ia, nb.child + 1);
+      stack.emplace_back(ia, nb.child);
+    }
+  }
+}
+
+}  // namespace
+
+Expected<ObbTree> ObbTree::build(const TriangleMesh& mesh, const ObbTreeOptions& options) {
+  if (options.leaf_triangles == 0) return Status::errorf("OBB tree: leaf_triangles must be ≥ 1");
+  if (mesh.indices.size() % 3 != 0)
+    return Status::errorf("OBB tree: index count {} is not a multiple of 3", mesh.indices.size());
+  ObbTree tree;
+  const size_t n = mesh.triangleCount();
+  tree.triangles_.resize(n);
+  tree.ids_.resize(n);
+  for (size_t t = 0; t < n; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = mesh.indices[3 * t + size_t(k)];
+      if (v >= mesh.positions.size())
+        return Status::errorf("OBB tree: triangle {} uses vertex {}, the mesh has {}", t, v,
+                              mesh.positions.size());
+      const Vec3f& p = mesh.positions[v];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        return Status::errorf("OBB tree: vertex {} (of triangle {}) is not finite", v, t);
+      tree.triangles_[t].v[k] = Vec3d{p.x, p.y, p.z};
+    }
+    tree.ids_[t] = uint32_t(t);
+  }
+  if (n == 0) return tree;
+  tree.nodes_.reserve(2 * n);
+  tree.nodes_.emplace_back();
+  Builder b{options, tree.triangles_, tree.ids_, tree.nodes_, {}};
+  b.build(0, uint32_t(n));
+  return tree;
+}
+
+bool collide(const ObbTree& a, const Pose& pa, const ObbTree& b, const Pose& pb) {
+  const Pose rel = relative(pa, pb);
+  bool hit = false;
+  descend(a, b, rel, [&](const ObbTree::Node& na, const ObbTree::Node& nb) {
+    for (uint32_t j = nb.first; j < nb.first + nb.count && !hit; ++j) {
+      const Triangle3d tb = transformed(b.triangles()[j], rel);
+      for (uint32_t i = na.first; i < na.first + na.count && !hit; ++i)
+        hit = testIntersection(a.triangles()[i], tb);
+    }
+    return hit;
+  });
+  return hit;
+}
+
+std::vector<std::pair<uint32_t, uint32_t>> contacts(const ObbTree& a, const Pose& pa,
+                                                    const ObbTree& b, const Pose& pb) {
+  const Pose rel = relative(pa, pb);
+  std::vector<std::pair<uint32_t, uint32_t>> out;
+  descend(a, b, rel, [&](const ObbTree::Node& na, const ObbTree::Node& nb) {
+    for (uint32_t j = nb.first; j < nb.first + nb.count; ++j) {
+      const Triangle3d tb = transformed(b.triangles()[j], rel);
+      for (uint32_t i = na.first; i < na.first + na.count; ++i)
+        if (testIntersection(a.triangles()[i], tb))
+          out.emplace_back(a.triangleId(i), b.triangleId(j));
+    }
+    return false;
+  });
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace tessera

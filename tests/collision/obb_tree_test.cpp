@@ -1,0 +1,182 @@
+// OBB fitting and OBB trees (src/tessera/geometry/obb_fit.cpp, src/tessera/collision/obb_tree.cpp):
+// the Jacobi eigen-decomposition against A v = λ v; fitted boxes hold their points; every tree
+// node's box holds its triangles; and tree-versus-tree boolean and contact queries equal the
+// all-pairs triangle test at random poses, for both split rules and several leaf sizes.
+#include "tessera/collision/obb_tree.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "tessera/core/quat.h"
+#include "tessera/geometry/obb_fit.h"
+#include "tessera/geometry/separating_axis.h"
+#include "tessera/mesh/generators.h"
+
+namespace tessera {
+namespace {
+
+bool holds(const Obbd& box, const Vec3d& p, double tol = 1e-9) {
+  const Vec3d q = box.toLocal(p);
+  return std::abs(q.x) <= box.extent.x + tol && std::abs(q.y) <= box.extent.y + tol &&
+         std::abs(q.z) <= box.extent.z + tol;
+}
+
+TEST(ObbFit, JacobiEigenvectorsSatisfyAvEqualsLambdaV) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int trial = 0; trial < 2000; ++trial) {
+    Mat3<double> a;
+    for (int r = 0; r < 3; ++r)
+      for (int c = r; c < 3; ++c) a[r][c] = a[c][r] = (trial % 7 == 0 && r != c) ? 0 : u(rng);
+    if (trial % 11 == 0) a[1][1] = a[0][0];  // repeated eigenvalues
+    Vec3d values;
+    Mat3<double> v;
+    symmetricEigen(a, values, v);
+    EXPECT_GE(values[0], values[1]);
+    EXPECT_GE(values[1], values[2]);
+    for (int i = 0; i < 3; ++i) {
+      const Vec3d av = a * v[i], lv = v[i] * values[i];
+      EXPECT_NEAR(length(av - lv), 0, 1e-9) << trial;
+      EXPECT_NEAR(length(v[i]), 1, 1e-12);
+    }
+    EXPECT_NEAR(dot(v[0], v[1]), 0, 1e-12);
+    EXPECT_NEAR(dot(cross(v[0], v[1]), v[2]), 1, 1e-12);  // right-handed
+  }
+}
+
+TEST(ObbFit, BoxHoldsItsPointsAndFollowsAnElongatedCloud) {
+  std::mt19937 rng(8);
+  std::normal_distribution<double> g(0, 1);
+  const Vec3d dir = normalize(Vec3d{1, 2, -0.5});
+  std::vector<Vec3d> pts;
+  for (int i = 0; i < 500; ++i)
+    pts.push_back(dir * (10 * g(rng)) + Vec3d{g(rng), g(rng), g(rng)} * 0.1);
+  const Obbd box = fitObb(pts);
+  for (const Vec3d& p : pts) EXPECT_TRUE(holds(box, p));
+  EXPECT_GT(std::abs(dot(box.axis[0], dir)), 0.999);
+  // Degenerate sets: one point, collinear points.
+  const std::vector<Vec3d> one{{1, 2, 3}};
+  const Obbd b1 = fitObb(one);
+  EXPECT_TRUE(holds(b1, {1, 2, 3}));
+  EXPECT_EQ(b1.extent, (Vec3d{0, 0, 0}));
+  EXPECT_TRUE(fitObb(std::vector<Vec3d>{}).isEmpty());
+}
+
+Pose randomPose(std::mt19937& rng, double spread) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  const Quat<double> q =
+      Quat<double>::fromAxisAngle(normalize(Vec3d{u(rng), u(rng), u(rng) + 1e-3}), 3.2 * u(rng));
+  return {q.toMatrix(), Vec3d{u(rng), u(rng), u(rng)} * spread};
+}
+
+Triangle3d placed(const Triangle3d& t, const Pose& p) {
+  Triangle3d o;
+  for (int i = 0; i < 3; ++i) o.v[i] = p.rotation * t.v[i] + p.translation;
+  return o;
+}
+
+TEST(ObbTree, EveryNodeHoldsItsTrianglesAndLeavesPartitionTheMesh) {
+  const TriangleMesh m = *torus(1, 0.35f, 40, 16);
+  for (ObbSplit split : {ObbSplit::kMean, ObbSplit::kMedian}) {
+    for (uint32_t leaf : {1u, 4u}) {
+      const ObbTree tree = *ObbTree::build(m, {split, leaf});
+      std::vector<int> seen(m.triangleCount(), 0);
+      // Walk down from the root, checking every descendant triangle against each box.
+      std::vector<uint32_t> stack{0};
+      while (!stack.empty()) {
+        const ObbTree::Node& n = tree.nodes()[stack.back()];
+        stack.pop_back();
+        if (n.isLeaf()) {
+          ASSERT_LE(n.count, leaf);
+          for (uint32_t i = n.first; i < n.first + n.count; ++i) {
+            ++seen[tree.triangleId(i)];
+            for (const Vec3d& v : tree.triangles()[i].v) ASSERT_TRUE(holds(n.box, v));
+          }
+          continue;
+        }
+        // The children's triangles are inside this node's box too.
+        std::vector<uint32_t> sub{n.child, n.child + 1};
+        while (!sub.empty()) {
+          const ObbTree::Node& c = tree.nodes()[sub.back()];
+          sub.pop_back();
+          if (c.isLeaf()) {
+            for (uint32_t i = c.first; i < c.first + c.count; ++i)
+              for (const Vec3d& v : tree.triangles()[i].v) ASSERT_TRUE(holds(n.box, v));
+          } else {
+            sub.push_back(c.child);
+            sub.push_back(c.child + 1);
+          }
+        }
+        stack.push_back(n.child);
+        stack.push_back(n.child + 1);
+      }
+      for (int s : seen) ASSERT_EQ(s, 1);
+    }
+  }
+}
+
+TEST(ObbTree, BooleanAndContactsEqualAllPairsTriangleTests) {
+  const TriangleMesh a = *torus(1, 0.3f, 24, 10);
+  const TriangleMesh b = *sphere(0.8f, 14, 8);
+  std::mt19937 rng(21);
+  int colliding = 0;
+  for (ObbSplit split : {ObbSplit::kMean, ObbSplit::kMedian}) {
+    for (uint32_t leaf : {1u, 3u}) {
+      const ObbTree ta = *ObbTree::build(a, {split, leaf});
+      const ObbTree tb = *ObbTree::build(b, {split, leaf});
+      for (int trial = 0; trial < 150; ++trial) {
+        const Pose pa = randomPose(rng, 0.3), pb = randomPose(rng, 2.2);
+        // Brute force over all triangle pairs, in world space.
+        std::vector<std::pair<uint32_t, uint32_t>> ref;
+        for (uint32_t i = 0; i < a.triangleCount(); ++i) {
+          Triangle3d t;
+          for (int k = 0; k < 3; ++k) {
+            const Vec3f& p = a.positions[a.indices[3 * i + k]];
+            t.v[k] = {p.x, p.y, p.z};
+          }
+          const Triangle3d wa = placed(t, pa);
+          for (uint32_t j = 0; j < b.triangleCount(); ++j) {
+            Triangle3d s;
+            for (int k = 0; k < 3; ++k) {
+              const Vec3f& p = b.positions[b.indices[3 * j + k]];
+              s.v[k] = {p.x, p.y, p.z};
+            }
+            if (testIntersection(wa, placed(s, pb))) ref.emplace_back(i, j);
+          }
+        }
+        const auto got = contacts(ta, pa, tb, pb);
+        // The tree tests triangles in a's frame, brute force in world space: rounding may
+        // differ on exactly touching pairs, which random poses do not produce.
+        ASSERT_EQ(got, ref) << "trial " << trial;
+        ASSERT_EQ(collide(ta, pa, tb, pb), !ref.empty()) << "trial " << trial;
+        colliding += !ref.empty();
+      }
+    }
+  }
+  EXPECT_GT(colliding, 100);  // a good share of the 600 poses collide
+  EXPECT_LT(colliding, 550);
+}
+
+TEST(ObbTree, BadMeshesGiveErrors) {
+  TriangleMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.indices = {0, 1, 5};
+  auto bad = ObbTree::build(m);
+  ASSERT_FALSE(bad.hasValue());
+  EXPECT_NE(bad.status().message().find("vertex 5"), std::string::npos);
+  m.indices = {0, 1, 2};
+  m.positions[1].x = std::numeric_limits<float>::quiet_NaN();
+  auto nan = ObbTree::build(m);
+  ASSERT_FALSE(nan.hasValue());
+  EXPECT_NE(nan.status().message().find("not finite"), std::string::npos);
+  m.indices = {0, 1};
+  EXPECT_FALSE(ObbTree::build(m).hasValue());
+  EXPECT_TRUE(ObbTree::build(TriangleMesh{})->empty());
+  EXPECT_FALSE(collide(*ObbTree::build(TriangleMesh{}), {}, *ObbTree::build(TriangleMesh{}), {}));
+}
+
+}  // namespace
+}  // namespace tessera
