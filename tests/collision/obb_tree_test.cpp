@@ -11,6 +11,7 @@
 #include <random>
 
 #include "tessera/core/quat.h"
+#include "tessera/geometry/distance.h"
 #include "tessera/geometry/obb_fit.h"
 #include "tessera/geometry/separating_axis.h"
 #include "tessera/mesh/generators.h"
@@ -158,6 +159,47 @@ TEST(ObbTree, BooleanAndContactsEqualAllPairsTriangleTests) {
   }
   EXPECT_GT(colliding, 100);  // a good share of the 600 poses collide
   EXPECT_LT(colliding, 550);
+}
+
+// The branch-and-bound distance equals the minimum over all triangle pairs, its witnesses
+// lie on the named triangles and realise it, and it is 0 exactly when the meshes collide.
+TEST(ObbTree, MinimumDistanceEqualsAllPairsMinimum) {
+  const TriangleMesh a = *torus(1, 0.3f, 12, 6);
+  const TriangleMesh b = *sphere(0.6f, 8, 5);
+  auto tri = [](const TriangleMesh& m, uint32_t i, const Pose& p) {
+    Triangle3d t;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3f& q = m.positions[m.indices[3 * i + k]];
+      t.v[k] = p.rotation * Vec3d{q.x, q.y, q.z} + p.translation;
+    }
+    return t;
+  };
+  std::mt19937 rng(77);
+  int touching = 0;
+  for (ObbSplit split : {ObbSplit::kMean, ObbSplit::kMedian}) {
+    const ObbTree ta = *ObbTree::build(a, {split, 2});
+    const ObbTree tb = *ObbTree::build(b, {split, 2});
+    for (int trial = 0; trial < 80; ++trial) {
+      const Pose pa = randomPose(rng, 0.2), pb = randomPose(rng, 3.0);
+      double ref = std::numeric_limits<double>::infinity();
+      for (uint32_t i = 0; i < a.triangleCount(); ++i)
+        for (uint32_t j = 0; j < b.triangleCount(); ++j)
+          ref = std::min(ref, distance(tri(a, i, pa), tri(b, j, pb)).distance);
+      const TreeDistance d = minimumDistance(ta, pa, tb, pb);
+      ASSERT_NEAR(d.distance, ref, 1e-9) << "trial " << trial;
+      EXPECT_NEAR(length(d.point_a - d.point_b), d.distance, 1e-9);
+      // The witnesses lie on the triangles the result names.
+      EXPECT_NEAR(distance(d.point_a, tri(a, d.triangle_a, pa)).distance, 0, 1e-9);
+      EXPECT_NEAR(distance(d.point_b, tri(b, d.triangle_b, pb)).distance, 0, 1e-9);
+      EXPECT_EQ(d.distance == 0, collide(ta, pa, tb, pb)) << "trial " << trial;
+      touching += d.distance == 0;
+    }
+  }
+  EXPECT_GT(touching, 10);
+  EXPECT_LT(touching, 150);
+  const TreeDistance none =
+      minimumDistance(*ObbTree::build(TriangleMesh{}), {}, *ObbTree::build(b), {});
+  EXPECT_TRUE(std::isinf(none.distance));
 }
 
 TEST(ObbTree, BadMeshesGiveErrors) {

@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <queue>
 
+#include "tessera/geometry/distance.h"
 #include "tessera/geometry/obb_fit.h"
 #include "tessera/geometry/separating_axis.h"
 
@@ -147,6 +150,23 @@ void descend(const ObbTree& a, const ObbTree& b, const Pose& rel, Leaf&& leaf) {
   }
 }
 
+// A lower bound on the distance between two boxes: the widest gap between their projections
+// on the six face axes, and the gap between their circumscribed spheres (0 when they may
+// overlap).
+double boxGap(const Obbd& a, const Obbd& b) {
+  const Vec3d d = b.center - a.center;
+  double gap = length(d) - length(a.extent) - length(b.extent);
+  for (int i = 0; i < 3; ++i) {
+    double ra = a.extent[i], rb = 0;
+    for (int j = 0; j < 3; ++j) rb += b.extent[j] * std::abs(dot(b.axis[j], a.axis[i]));
+    gap = std::max(gap, std::abs(dot(d, a.axis[i])) - ra - rb);
+    ra = 0, rb = b.extent[i];
+    for (int j = 0; j < 3; ++j) ra += a.extent[j] * std::abs(dot(a.axis[j], b.axis[i]));
+    gap = std::max(gap, std::abs(dot(d, b.axis[i])) - ra - rb);
+  }
+  return std::max(0.0, gap);
+}
+
 }  // namespace
 
 Expected<ObbTree> ObbTree::build(const TriangleMesh& mesh, const ObbTreeOptions& options) {
@@ -207,6 +227,66 @@ std::vector<std::pair<uint32_t, uint32_t>> contacts(const ObbTree& a, const Pose
   });
   std::sort(out.begin(), out.end());
   return out;
+}
+
+// Best-first branch and bound over node pairs ordered by the box-gap lower bound: a pair
+// whose bound is no less than the best distance found cannot improve it, and since pairs
+// come out in increasing bound, the first such pair ends the search.
+TreeDistance minimumDistance(const ObbTree& a, const Pose& pa, const ObbTree& b, const Pose& pb) {
+  TreeDistance best;
+  best.distance = std::numeric_limits<double>::infinity();
+  best.triangle_a = best.triangle_b = UINT32_MAX;
+  if (a.empty() || b.empty()) return best;
+  const Pose rel = relative(pa, pb);
+  struct Item {
+    double bound;
+    uint32_t ia, ib;
+    bool operator>(const Item& o) const {
+      return bound > o.bound || (bound == o.bound && (ia > o.ia || (ia == o.ia && ib > o.ib)));
+    }
+  };
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
+  auto push = [&](uint32_t ia, uint32_t ib) {
+    queue.push({boxGap(a.nodes()[ia].box, transformed(b.nodes()[ib].box, rel)), ia, ib});
+  };
+  push(0, 0);
+  Vec3d wa{}, wb{};  // witnesses in a's frame
+  while (!queue.empty()) {
+    const Item item = queue.top();
+    queue.pop();
+    if (item.bound >= best.distance) break;
+    const ObbTree::Node& na = a.nodes()[item.ia];
+    const ObbTree::Node& nb = b.nodes()[item.ib];
+    if (na.isLeaf() && nb.isLeaf()) {
+      for (uint32_t j = nb.first; j < nb.first + nb.count; ++j) {
+        const Triangle3d tb = transformed(b.triangles()[j], rel);
+        for (uint32_t i = na.first; i < na.first + na.count; ++i) {
+          const DistanceResult<double> r = distance(a.triangles()[i], tb);
+          if (r.distance < best.distance) {
+            best.distance = r.distance;
+            best.triangle_a = a.triangleId(i);
+            best.triangle_b = b.triangleId(j);
+            wa = r.closest[0];
+            wb = r.closest[1];
+          }
+        }
+      }
+      if (best.distance == 0) break;
+      continue;
+    }
+    const double ea = std::max({na.box.extent.x, na.box.extent.y, na.box.extent.z});
+    const double eb = std::max({nb.box.extent.x, nb.box.extent.y, nb.box.extent.z});
+    if (!na.isLeaf() && (nb.isLeaf() || ea >= eb)) {
+      push(na.child, item.ib);
+      push(na.child + 1, item.ib);
+    } else {
+      push(item.ia, nb.child);
+      push(item.ia, nb.child + 1);
+    }
+  }
+  best.point_a = pa.rotation * wa + pa.translation;
+  best.point_b = pa.rotation * wb + pa.translation;
+  return best;
 }
 
 }  // namespace tessera

@@ -67,4 +67,14 @@ bool collide(const ObbTree& a, const Pose& pa, const ObbTree& b, const Pose& pb)
 std::vector<std::pair<uint32_t, uint32_t>> contacts(const ObbTree& a, const Pose& pa,
                                                     const ObbTree& b, const Pose& pb);
 
+// The minimum distance between the two placed meshes, with witness points (world space) and
+// the mesh triangle numbers that realise it; distance 0 when they touch. Empty trees give
+// +∞ and triangle numbers UINT32_MAX.
+struct TreeDistance {
+  double distance = 0;
+  Vec3d point_a{}, point_b{};
+  uint32_t triangle_a = 0, triangle_b = 0;
+};
+TreeDistance minimumDistance(const ObbTree& a, const Pose& pa, const ObbTree& b, const Pose& pb);
+
 }  // namespace tessera
