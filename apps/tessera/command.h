@@ -34,5 +34,6 @@ Action addScene(CLI::App& app);
 Action addBench(CLI::App& app);
 Action addRender(CLI::App& app);
 Action addDraw2d(CLI::App& app);
+Action addCollide(CLI::App& app);
 
 }  // namespace tessera::cli

@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   add(addBench);
   add(addRender);
   add(addDraw2d);
+  add(addCollide);
 
   try {
     app.parse(argc, argv);
