@@ -493,7 +493,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
     auto line = [&](const char* label, size_t queries, const std::string& t, const std::string& f) {
       const Row *a = find(t), *b = find(f);
       const double qa = q(a), qb = q(b);
-      std::printf("%-20s %8zu %10.3f %10.3f %12.0f %12.0f %9.3f\n", label, queries, a ? a->cpu : 0,
+      std::printf("%-20s %8zu %10.3f %10.3f %12.5g %12.5g %9.3f\n", label, queries, a ? a->cpu : 0,
                   b ? b->cpu : 0, qa, qb, qb > 0 ? qa / qb : 0);
     };
     line("build/armadillo", 1, "build/armadillo/tessera", "build/armadillo/fcl");
