@@ -14,30 +14,65 @@ namespace tessera {
 
 namespace {
 
+// Builds over a permutation of the triangles (`order`), reordered in place as nodes split,
+// with the centroids precomputed: no triangle is copied until the tree order is final.
 struct Builder {
   const ObbTreeOptions& options;
-  std::vector<Triangle3d>& tris;
-  std::vector<uint32_t>& ids;
+  const std::vector<Triangle3d>& tris;
+  std::vector<uint32_t> order;
+  std::vector<Vec3d> centroids;
   std::vector<ObbTree::Node>& nodes;
-  std::vector<Vec3d> points;  // scratch
+  std::vector<Vec3d> points;         // scratch
+  std::vector<double> keys, sorted;  // scratch
+  std::vector<uint32_t> moved;       // scratch
 
+  // A node's box: fitted by covariance (fitObb), except for a leaf of at most two triangles,
+  // which gets the frame of its first triangle (its longest edge, the normal): tight for a
+  // single triangle and without an eigen-decomposition per leaf. A degenerate triangle falls
+  // back to the covariance fit.
   Obbd fit(uint32_t first, uint32_t count) {
     points.clear();
-    for (uint32_t i = first; i < first + count; ++i)
-      for (const Vec3d& v : tris[i].v) points.push_back(v);
+    for (uint32_t k = first; k < first + count; ++k)
+      for (const Vec3d& v : tris[order[k]].v) points.push_back(v);
+    if (count <= std::min(options.leaf_triangles, 2u)) {
+      const Triangle3d& t = tris[order[first]];
+      int longest = 0;
+      double best = -1;
+      for (int e = 0; e < 3; ++e) {
+        const double l = lengthSquared(t.v[(e + 1) % 3] - t.v[e]);
+        if (l > best) best = l, longest = e;
+      }
+      const Vec3d n = t.normalTimesTwiceArea();
+      if (best > 0 && lengthSquared(n) > 0) {
+        Obbd box;
+        box.axis[0] = normalize(t.v[(longest + 1) % 3] - t.v[longest]);
+        box.axis[2] = normalize(n);
+        box.axis[1] = cross(box.axis[2], box.axis[0]);
+        Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+        for (const Vec3d& p : points) {
+          const Vec3d q{dot(box.axis[0], p), dot(box.axis[1], p), dot(box.axis[2], p)};
+          lo = min(lo, q);
+          hi = max(hi, q);
+        }
+        const Vec3d mid = (lo + hi) * 0.5;
+        box.center = box.axis[0] * mid.x + box.axis[1] * mid.y + box.axis[2] * mid.z;
+        box.extent = (hi - lo) * 0.5;
+        return box;
+      }
+    }
     return fitObb(points);
   }
 
-  // Node `index` over triangles [first, first + count): fit its box, then split the
-  // triangles by their centroids projected on the box's longest axis (at the mean or the
-  // median), trying the other axes when one side would be empty, and halving by count when
-  // every centroid projects to one value. An explicit stack, not recursion: a skewed mesh
-  // may give a deep tree.
-  void build(uint32_t root_first, uint32_t root_count) {
+  // Node `index` over order[first, first + count): fit its box, then split the triangles by
+  // their centroids projected on the box's longest axis (at the mean or the median), trying
+  // the other axes when one side would be empty, and halving by count when every centroid
+  // projects to one value. An explicit stack, not recursion: a skewed mesh may give a deep
+  // tree.
+  void build(uint32_t root_count) {
     struct Task {
       uint32_t index, first, count;
     };
-    std::vector<Task> tasks{{0, root_first, root_count}};
+    std::vector<Task> tasks{{0, 0, root_count}};
     while (!tasks.empty()) {
       const Task task = tasks.back();
       tasks.pop_back();
@@ -59,46 +94,37 @@ struct Builder {
     }
   }
 
-  // Reorders [first, first + count) into two non-empty runs; returns where the second starts.
+  // Reorders order[first, first + count) into two non-empty runs; returns where the second
+  // starts.
   uint32_t split(const Obbd& box, uint32_t first, uint32_t count) {
-    int order[3] = {0, 1, 2};
-    std::sort(order, order + 3, [&](int i, int j) { return box.extent[i] > box.extent[j]; });
-    auto key = [&](uint32_t i, int axis) { return dot(box.axis[axis], tris[i].centroid()); };
-    for (int axis : order) {
+    int axes[3] = {0, 1, 2};
+    std::sort(axes, axes + 3, [&](int i, int j) { return box.extent[i] > box.extent[j]; });
+    uint32_t* begin = order.data() + first;
+    for (int axis : axes) {
+      const Vec3d dir = box.axis[axis];
+      keys.resize(count);
+      for (uint32_t k = 0; k < count; ++k) keys[k] = dot(dir, centroids[begin[k]]);
       double at;
       if (options.split == ObbSplit::kMedian) {
-        std::vector<double> keys(count);
-        for (uint32_t k = 0; k < count; ++k) keys[k] = key(first + k, axis);
-        std::nth_element(keys.begin(), keys.begin() + count / 2, keys.end());
-        at = keys[count / 2];
+        sorted.assign(keys.begin(), keys.end());
+        std::nth_element(sorted.begin(), sorted.begin() + count / 2, sorted.end());
+        at = sorted[count / 2];
       } else {
         at = 0;
-        for (uint32_t i = first; i < first + count; ++i) at += key(i, axis);
+        for (double k : keys) at += k;
         at /= double(count);
       }
-      const uint32_t mid = partition(first, count, [&](uint32_t i) { return key(i, axis) < at; });
-      if (mid > first && mid < first + count) return mid;
+      // Stable: a triangle's place among equals follows the mesh order.
+      uint32_t n_left = 0;
+      for (uint32_t k = 0; k < count; ++k) n_left += keys[k] < at;
+      if (n_left == 0 || n_left == count) continue;
+      moved.resize(count);
+      uint32_t l = 0, r = n_left;
+      for (uint32_t k = 0; k < count; ++k) moved[keys[k] < at ? l++ : r++] = begin[k];
+      std::copy(moved.begin(), moved.end(), begin);
+      return first + n_left;
     }
     return first + count / 2;  // every centroid projects to one value on every axis
-  }
-
-  // Stable partition of [first, first + count) by `left`; returns the first right index.
-  template <typename Pred>
-  uint32_t partition(uint32_t first, uint32_t count, Pred left) {
-    std::vector<uint32_t> order(count);
-    uint32_t n_left = 0;
-    for (uint32_t k = 0; k < count; ++k) n_left += left(first + k) ? 1 : 0;
-    uint32_t l = 0, r = n_left;
-    for (uint32_t k = 0; k < count; ++k) order[left(first + k) ? l++ : r++] = first + k;
-    std::vector<Triangle3d> t(count);
-    std::vector<uint32_t> id(count);
-    for (uint32_t k = 0; k < count; ++k) {
-      t[k] = tris[order[k]];
-      id[k] = ids[order[k]];
-    }
-    std::copy(t.begin(), t.end(), tris.begin() + first);
-    std::copy(id.begin(), id.end(), ids.begin() + first);
-    return first + n_left;
   }
 };
 
@@ -193,8 +219,21 @@ Expected<ObbTree> ObbTree::build(const TriangleMesh& mesh, const ObbTreeOptions&
   if (n == 0) return tree;
   tree.nodes_.reserve(2 * n);
   tree.nodes_.emplace_back();
-  Builder b{options, tree.triangles_, tree.ids_, tree.nodes_, {}};
-  b.build(0, uint32_t(n));
+  Builder b{options, tree.triangles_, {}, {}, tree.nodes_, {}, {}, {}, {}};
+  b.order.resize(n);
+  b.centroids.resize(n);
+  for (uint32_t t = 0; t < uint32_t(n); ++t) {
+    b.order[t] = t;
+    b.centroids[t] = tree.triangles_[t].centroid();
+  }
+  b.build(uint32_t(n));
+  // Triangles in tree order.
+  std::vector<Triangle3d> ordered(n);
+  for (size_t k = 0; k < n; ++k) {
+    ordered[k] = tree.triangles_[b.order[k]];
+    tree.ids_[k] = b.order[k];
+  }
+  tree.triangles_ = std::move(ordered);
   return tree;
 }
 

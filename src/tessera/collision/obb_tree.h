@@ -26,7 +26,7 @@ enum class ObbSplit : uint8_t { kMean, kMedian };
 
 struct ObbTreeOptions {
   ObbSplit split = ObbSplit::kMean;
-  uint32_t leaf_triangles = 1;  // at most this many triangles per leaf (≥ 1)
+  uint32_t leaf_triangles = 2;  // at most this many triangles per leaf (≥ 1)
 };
 
 // A rigid placement: x_world = rotation · x + translation (rotation orthonormal).

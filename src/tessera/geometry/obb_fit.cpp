@@ -14,7 +14,9 @@ void symmetricEigen(const Mat3<double>& input, Vec3d& values, Mat3<double>& vect
   for (int sweep = 0; sweep < 50; ++sweep) {
     const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
     const double diag = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
-    if (off <= 1e-30 * diag || off == 0) break;
+    // Off-diagonal mass below 1e-20 of the diagonal's: eigenvectors to ~1e-10 (an OBB needs
+    // only some orthonormal frame; a closer fit just makes a tighter box).
+    if (off <= 1e-20 * diag || off == 0) break;
     for (int p = 0; p < 2; ++p)
       for (int q = p + 1; q < 3; ++q) {
         if (a[p][q] == 0) continue;

@@ -11,8 +11,8 @@
 namespace tessera {
 
 // Eigenvalues (descending) and unit eigenvectors (rows of `vectors`, right-handed) of a
-// symmetric 3 × 3 matrix, by cyclic Jacobi rotations (converges quadratically; at most 50
-// sweeps, far more than ever needed in double).
+// symmetric 3 × 3 matrix, by cyclic Jacobi rotations (converges quadratically; stops when
+// the off-diagonal part is 1e-10 of the diagonal in norm, or after 50 sweeps).
 void symmetricEigen(const Mat3<double>& a, Vec3d& values, Mat3<double>& vectors);
 
 // The box whose axes are the eigenvectors of the covariance of `points` (about their mean)
