@@ -46,6 +46,7 @@
 #include <utility>
 #include <vector>
 
+#include "median_reporter.h"
 #include "tessera/collision/obb_tree.h"
 #include "tessera/geometry/aabb.h"
 #include "tessera/mesh/io/mesh_io.h"
@@ -453,30 +454,8 @@ std::map<std::string, std::string> compare() {
 
 // ---------------------------------------------------------------------------------------------
 
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public tessera::bench::MedianReporter {
  public:
-  struct Row {
-    double cpu = 0;  // ms per iteration
-    std::map<std::string, double> counters;
-  };
-  std::map<std::string, Row> rows;
-
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.error_occurred) continue;
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
-      Row row{r.GetAdjustedCPUTime(), {}};
-      for (const auto& [k, c] : r.counters) row.counters[k] = c.value;
-      rows[r.run_name.function_name] = row;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-
-  const Row* find(const std::string& name) const {
-    auto it = rows.find(name);
-    return it == rows.end() ? nullptr : &it->second;
-  }
-
   void printTable(const std::map<std::string, std::string>& agreement) const {
     const Setup& s = setup();
     std::printf(

@@ -51,6 +51,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "median_reporter.h"
 #include "tessera/core/parallel.h"
 #include "tessera/mesh/io/mesh_io.h"
 #include "tessera/mesh/normals.h"
@@ -379,30 +380,8 @@ Agreement compareFrames(const BenchScene& s) {
 
 #endif  // TESSERA_HAVE_OSMESA
 
-class RatioReporter : public benchmark::ConsoleReporter {
+class RatioReporter : public tessera::bench::MedianReporter {
  public:
-  struct Row {
-    double real = 0;  // ms
-    std::map<std::string, double> counters;
-  };
-  std::map<std::string, Row> rows;
-
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& r : runs) {
-      if (r.error_occurred) continue;
-      if (r.run_type == Run::RT_Aggregate && r.aggregate_name != "median") continue;
-      Row row{r.GetAdjustedRealTime(), {}};
-      for (const auto& [k, c] : r.counters) row.counters[k] = c.value;
-      rows[r.run_name.function_name] = row;
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-
-  const Row* find(const std::string& name) const {
-    auto it = rows.find(name);
-    return it == rows.end() ? nullptr : &it->second;
-  }
-
   void printTable(const std::map<std::string, std::string>& agreement) const {
     std::printf(
         "\nmedians, wall-clock ms per 1920x1080 frame (Gouraud, back-face culling, %d threads)\n",
