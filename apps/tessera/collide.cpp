@@ -23,11 +23,10 @@
 #include <vector>
 
 #include "command.h"
+#include "scene_loader.h"
 #include "tessera/collision/obb_tree.h"
 #include "tessera/core/parallel.h"
 #include "tessera/core/quat.h"
-#include "tessera/mesh/io/mesh_io.h"
-#include "tessera/mesh/triangulate.h"
 
 namespace tessera::cli {
 namespace {
@@ -100,14 +99,6 @@ Expected<std::vector<IndexedPose>> readPoses(const std::string& path) {
   return poses;
 }
 
-Expected<TriangleMesh> loadMesh(const std::string& path) {
-  auto doc = io::readMesh(path);
-  if (!doc) return doc.status();
-  auto flat = io::flattenDocument(*doc);
-  if (!flat) return flat.status();
-  return triangulate(flat->mesh);
-}
-
 std::string formatDistance(double d) {
   return fmt::format("{:.9g}", d);
 }
@@ -135,7 +126,7 @@ int run(const CollideOptions& o) {
   ObbTree trees[2];
   const std::string* paths[2] = {&o.a, &o.b};
   for (int k = 0; k < 2; ++k) {
-    auto mesh = loadMesh(*paths[k]);
+    auto mesh = loadTriangleMesh(*paths[k]);
     if (!mesh) {
       std::fprintf(stderr, "tessera collide: %s\n", mesh.status().message().c_str());
       return kExitBadInput;

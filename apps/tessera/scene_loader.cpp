@@ -43,12 +43,10 @@ Expected<Loaded> loadAny(const std::string& path, bool for_rendering) {
     if (!s) return s.status();
     return Loaded{std::move(*s), "gltf"};
   }
-  auto doc = io::readMesh(path);
-  if (!doc) return doc.status();
-  auto flat = io::flattenDocument(*doc);
-  if (!flat) return flat.status();
+  auto loaded = loadTriangleMesh(path);
+  if (!loaded) return loaded.status();
   Loaded l{Scene(), "mesh"};
-  TriangleMesh mesh = triangulate(flat->mesh);
+  TriangleMesh mesh = std::move(*loaded);
   if (for_rendering && mesh.normals.size() != mesh.positions.size()) {
     mesh.normals.assign(mesh.positions.size(), Vec3f{0, 0, 0});
     computeTriangleVertexNormals(mesh.positions, mesh.indices, NormalWeighting::kAngle,
@@ -64,6 +62,14 @@ Expected<Loaded> loadAny(const std::string& path, bool for_rendering) {
   auto node = l.scene.addGeometry(l.scene.root(), handle, {});
   if (!node) return node.status();
   return l;
+}
+
+Expected<TriangleMesh> loadTriangleMesh(const std::string& path) {
+  auto doc = io::readMesh(path);
+  if (!doc) return doc.status();
+  auto flat = io::flattenDocument(*doc);
+  if (!flat) return flat.status();
+  return triangulate(flat->mesh);
 }
 
 }  // namespace tessera::cli

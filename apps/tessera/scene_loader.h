@@ -6,6 +6,7 @@
 #include <string>
 
 #include "tessera/core/error.h"
+#include "tessera/mesh/polygon_mesh.h"
 #include "tessera/scene/scene.h"
 
 namespace tessera::cli {
@@ -20,5 +21,8 @@ struct Loaded {
 // fetch locality (mesh/vertex_cache.h); the image is the same up to the order of equal-depth
 // fragments.
 Expected<Loaded> loadAny(const std::string& path, bool for_rendering = false);
+
+// Any mesh file `info` reads, flattened and triangulated (errors name the file).
+Expected<TriangleMesh> loadTriangleMesh(const std::string& path);
 
 }  // namespace tessera::cli

@@ -44,20 +44,8 @@ struct Builder {
       }
       const Vec3d n = t.normalTimesTwiceArea();
       if (best > 0 && lengthSquared(n) > 0) {
-        Obbd box;
-        box.axis[0] = normalize(t.v[(longest + 1) % 3] - t.v[longest]);
-        box.axis[2] = normalize(n);
-        box.axis[1] = cross(box.axis[2], box.axis[0]);
-        Vec3d lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-        for (const Vec3d& p : points) {
-          const Vec3d q{dot(box.axis[0], p), dot(box.axis[1], p), dot(box.axis[2], p)};
-          lo = min(lo, q);
-          hi = max(hi, q);
-        }
-        const Vec3d mid = (lo + hi) * 0.5;
-        box.center = box.axis[0] * mid.x + box.axis[1] * mid.y + box.axis[2] * mid.z;
-        box.extent = (hi - lo) * 0.5;
-        return box;
+        const Vec3d x = normalize(t.v[(longest + 1) % 3] - t.v[longest]), z = normalize(n);
+        return fitObbToAxes(Mat3<double>::fromRows(x, cross(z, x), z), points);
       }
     }
     return fitObb(points);
@@ -183,12 +171,8 @@ double boxGap(const Obbd& a, const Obbd& b) {
   const Vec3d d = b.center - a.center;
   double gap = length(d) - length(a.extent) - length(b.extent);
   for (int i = 0; i < 3; ++i) {
-    double ra = a.extent[i], rb = 0;
-    for (int j = 0; j < 3; ++j) rb += b.extent[j] * std::abs(dot(b.axis[j], a.axis[i]));
-    gap = std::max(gap, std::abs(dot(d, a.axis[i])) - ra - rb);
-    ra = 0, rb = b.extent[i];
-    for (int j = 0; j < 3; ++j) ra += a.extent[j] * std::abs(dot(a.axis[j], b.axis[i]));
-    gap = std::max(gap, std::abs(dot(d, b.axis[i])) - ra - rb);
+    gap = std::max(gap, std::abs(dot(d, a.axis[i])) - a.extent[i] - b.projectedRadius(a.axis[i]));
+    gap = std::max(gap, std::abs(dot(d, b.axis[i])) - a.projectedRadius(b.axis[i]) - b.extent[i]);
   }
   return std::max(0.0, gap);
 }

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <utility>
 
+#include "tessera/geometry/distance.h"
+
 namespace tessera {
 namespace {
 
@@ -178,37 +180,6 @@ Vec3<T> closestOnSegment(const Vec3<T>& a, const Vec3<T>& b, const Vec3<T>& p) {
   const T len2 = dot(ab, ab);
   if (len2 == 0) return a;
   return a + ab * std::clamp(dot(p - a, ab) / len2, T(0), T(1));
-}
-
-// Closest points of segments p1→q1 and p2→q2: Ericson, Real-Time Collision Detection §5.1.9
-// (ClosestPtSegmentSegment). Parallel segments get s = 0 and the matching t.
-template <typename T>
-std::pair<Vec3<T>, Vec3<T>> closestSegmentSegment(const SegmentT<T>& s1, const SegmentT<T>& s2) {
-  const Vec3<T> d1 = s1.p1 - s1.p0, d2 = s2.p1 - s2.p0, r = s1.p0 - s2.p0;
-  const T a = dot(d1, d1), e = dot(d2, d2), f = dot(d2, r);
-  T s = 0, t = 0;
-  if (a == 0 && e == 0) return {s1.p0, s2.p0};
-  if (a == 0) {
-    t = std::clamp(f / e, T(0), T(1));
-  } else {
-    const T c = dot(d1, r);
-    if (e == 0) {
-      s = std::clamp(-c / a, T(0), T(1));
-    } else {
-      const T b = dot(d1, d2);
-      const T denom = a * e - b * b;  // ≥ 0, zero when parallel
-      s = denom > 0 ? std::clamp((b * f - c * e) / denom, T(0), T(1)) : T(0);
-      t = (b * s + f) / e;
-      if (t < 0) {
-        t = 0;
-        s = std::clamp(-c / a, T(0), T(1));
-      } else if (t > 1) {
-        t = 1;
-        s = std::clamp((b - c) / a, T(0), T(1));
-      }
-    }
-  }
-  return {s1.p0 + d1 * s, s2.p0 + d2 * t};
 }
 
 // Contact of two balls (ca, ra) and (cb, rb) given as their closest centres: the one construction
@@ -435,9 +406,7 @@ PlaneSide classifyRange(T lo, T hi) {
 }
 template <typename T>
 T obbRadius(const PlaneT<T>& p, const ObbT<T>& b) {
-  return std::abs(dot(p.normal, b.axis[0])) * b.extent.x +
-         std::abs(dot(p.normal, b.axis[1])) * b.extent.y +
-         std::abs(dot(p.normal, b.axis[2])) * b.extent.z;
+  return b.projectedRadius(p.normal);
 }
 template <typename T>
 std::pair<T, T> triangleRange(const PlaneT<T>& p, const TriangleT<T>& t) {
@@ -538,35 +507,7 @@ std::optional<Contact<T>> findIntersection(const SphereT<T>& s, const ObbT<T>& b
 
 template <typename T>
 Vec3<T> closestPoint(const TriangleT<T>& t, const Vec3<T>& p) {
-  const Vec3<T>& a = t.v[0];
-  const Vec3<T>& b = t.v[1];
-  const Vec3<T>& c = t.v[2];
-  if (t.isDegenerate()) {
-    const Vec3<T> q[3] = {closestOnSegment(a, b, p), closestOnSegment(b, c, p),
-                          closestOnSegment(c, a, p)};
-    int best = 0;
-    for (int i = 1; i < 3; ++i)
-      if (lengthSquared(q[i] - p) < lengthSquared(q[best] - p)) best = i;
-    return q[best];
-  }
-  const Vec3<T> ab = b - a, ac = c - a, ap = p - a;
-  const T d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0) return a;
-  const Vec3<T> bp = p - b;
-  const T d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3) return b;
-  const T vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + ab * (d1 / (d1 - d3));
-  const Vec3<T> cp = p - c;
-  const T d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6) return c;
-  const T vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + ac * (d2 / (d2 - d6));
-  const T va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6)));
-  const T denom = T(1) / (va + vb + vc);
-  return a + ab * (vb * denom) + ac * (vc * denom);
+  return distance(p, t).closest[1];
 }
 
 template <typename T>
@@ -596,8 +537,8 @@ bool testIntersection(const CapsuleT<T>& a, const CapsuleT<T>& b) {
 template <typename T>
 std::optional<Contact<T>> findIntersection(const CapsuleT<T>& a, const CapsuleT<T>& b) {
   if (!(a.radius >= 0 && b.radius >= 0)) return std::nullopt;
-  const auto [pa, pb] = closestSegmentSegment(a.segment, b.segment);
-  return ballContact(pa, a.radius, pb, b.radius);
+  const DistanceResult<T> d = distance(a.segment, b.segment);
+  return ballContact(d.closest[0], a.radius, d.closest[1], b.radius);
 }
 
 template <typename T>

@@ -52,16 +52,6 @@
 
 namespace tessera {
 
-// Infinite line origin + t·direction.
-template <typename T>
-struct LineT {
-  Vec3<T> origin{};
-  Vec3<T> direction{0, 0, 1};
-  Vec3<T> at(T t) const { return origin + direction * t; }
-};
-using Line = LineT<float>;
-using Lined = LineT<double>;
-
 // The interval form all linear queries work on: origin + t·direction for t ∈ [tmin, tmax].
 template <typename T>
 struct LinearT {
@@ -233,8 +223,8 @@ bool testIntersection(const CapsuleT<T>& a, const SphereT<T>& b);
 template <typename T>
 std::optional<Contact<T>> findIntersection(const CapsuleT<T>& a, const SphereT<T>& b);
 
-// Closest point of a triangle to p (Ericson, Real-Time Collision Detection §5.1.5, Voronoi
-// regions); for a degenerate triangle the closest point of its longest edge.
+// Closest point of a triangle to p: distance(p, t).closest[1] (geometry/distance.h), here for
+// the sphere–triangle queries; a degenerate triangle is treated as its edges.
 template <typename T>
 Vec3<T> closestPoint(const TriangleT<T>& t, const Vec3<T>& p);
 

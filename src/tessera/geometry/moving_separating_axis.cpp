@@ -45,9 +45,7 @@ struct Window {
 template <typename T>
 void projectBox(const ObbT<T>& box, const Vec3<T>& d, T& lo, T& hi) {
   const T c = dot(d, box.center);
-  const T r = box.extent.x * std::abs(dot(d, box.axis[0])) +
-              box.extent.y * std::abs(dot(d, box.axis[1])) +
-              box.extent.z * std::abs(dot(d, box.axis[2]));
+  const T r = box.projectedRadius(d);
   lo = c - r, hi = c + r;
 }
 

@@ -42,6 +42,11 @@ struct ObbT {
     return toWorld({(k & 1) ? extent.x : -extent.x, (k & 2) ? extent.y : -extent.y,
                     (k & 4) ? extent.z : -extent.z});
   }
+  // Half-width of the box's projection on direction d (scaled by |d|): Σ e_i |axis_i · d|.
+  T projectedRadius(const Vec3<T>& d) const {
+    return extent.x * std::abs(dot(axis[0], d)) + extent.y * std::abs(dot(axis[1], d)) +
+           extent.z * std::abs(dot(axis[2], d));
+  }
   // Rotation whose rows are the axes (world → box).
   Mat3<T> rotation() const { return Mat3<T>::fromRows(axis[0], axis[1], axis[2]); }
 };

@@ -55,8 +55,7 @@ void symmetricEigen(const Mat3<double>& input, Vec3d& values, Mat3<double>& vect
 }
 
 Obbd fitObb(std::span<const Vec3d> points) {
-  Obbd box;
-  if (points.empty()) return box;
+  if (points.empty()) return {};
   Vec3d mean{0, 0, 0};
   for (const Vec3d& p : points) mean = mean + p;
   mean = mean / double(points.size());
@@ -72,6 +71,12 @@ Obbd fitObb(std::span<const Vec3d> points) {
   Vec3d values;
   Mat3<double> axes;
   symmetricEigen(cov, values, axes);
+  return fitObbToAxes(axes, points);
+}
+
+Obbd fitObbToAxes(const Mat3<double>& axes, std::span<const Vec3d> points) {
+  Obbd box;
+  if (points.empty()) return box;
   Vec3d lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
            std::numeric_limits<double>::infinity()};
   Vec3d hi = -lo;

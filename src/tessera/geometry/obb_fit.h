@@ -20,4 +20,8 @@ void symmetricEigen(const Mat3<double>& a, Vec3d& values, Mat3<double>& vectors)
 // coplanar, one point) gives zero extents along the missing directions.
 Obbd fitObb(std::span<const Vec3d> points);
 
+// The smallest box with the given axes (rows of `axes`, orthonormal) that holds `points`;
+// empty for no points.
+Obbd fitObbToAxes(const Mat3<double>& axes, std::span<const Vec3d> points);
+
 }  // namespace tessera

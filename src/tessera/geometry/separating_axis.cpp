@@ -81,8 +81,7 @@ template <typename T>
 bool separatedFromBox(const Vec3<T>& l, const Vec3<T> (&w)[3], const ObbT<T>& b) {
   T lo, hi;
   interval(w, 3, l, lo, hi);
-  const T r = b.extent.x * std::abs(dot(b.axis[0], l)) + b.extent.y * std::abs(dot(b.axis[1], l)) +
-              b.extent.z * std::abs(dot(b.axis[2], l));
+  const T r = b.projectedRadius(l);
   return lo > r || hi < -r;
 }
 

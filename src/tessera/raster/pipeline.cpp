@@ -68,7 +68,6 @@ using detail::kInvalid;
 using detail::kNeedsClip;
 using detail::kOutFar;
 using detail::kOutNear;
-using detail::kOutSides;
 using detail::kOutVolume;
 
 // A vertex for clipping: clip position and the attributes clipping interpolates. Vertices made
@@ -413,10 +412,16 @@ struct Rasterizer::Impl {
       detail::lightKernelScalarOne(call_light[c], &m.normals[i].x, f[4], f[5], f[6], a);
       r.attr = Vec3f{a[0], a[1], a[2]};
     } else if (call_shading[c] == Shading::kGouraud) {
-      r.attr = shade(shadeContext(calls[c]), r.world,
-                     normalizeOrZero(calls[c].world.applyNormal(m.normals[i])));
+      r.attr = shadeVertex(shadeContext(calls[c]), c, i, r.world);
     }
     return r;
+  }
+
+  // The Gouraud colour of vertex i of call c by shade(), for calls the light kernel does not
+  // cover (a non-integer shininess).
+  Vec3f shadeVertex(const ShadeContext& sc, size_t c, size_t i, const Vec3f& world) const {
+    const DrawCall& call = calls[c];
+    return shade(sc, world, normalizeOrZero(call.world.applyNormal(call.mesh->normals[i])));
   }
 
   // The attribute pass: records of the vertices the set-up marked, through the kernels in
@@ -432,6 +437,7 @@ struct Rasterizer::Impl {
     const size_t base = vertex_base[c];
     const bool kernel_lighting = call_kernel_lighting[c];
     const bool gouraud_scalar = !kernel_lighting && call_shading[c] == Shading::kGouraud;
+    const ShadeContext sc = shadeContext(call);
     const float* positions = &m.positions.data()->x;
     const float* normals = kernel_lighting ? &m.normals.data()->x : nullptr;
     KernelScratch& ks = kernel_scratch;
@@ -485,8 +491,7 @@ struct Rasterizer::Impl {
       if (kernel_lighting)
         r.attr = Vec3f{ks.light[3 * j], ks.light[3 * j + 1], ks.light[3 * j + 2]};
       else if (gouraud_scalar)
-        r.attr = shade(shadeContext(call), r.world,
-                       normalizeOrZero(call.world.applyNormal(m.normals[list[j]])));
+        r.attr = shadeVertex(sc, c, list[j], r.world);
       else
         r.attr = Vec3f{0, 0, 0};
     }
