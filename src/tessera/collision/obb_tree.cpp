@@ -67,6 +67,9 @@ struct Builder {
       const uint32_t index = task.index, first = task.first, count = task.count;
       const Obbd box = fit(first, count);
       nodes[index].box = box;
+      const Rssd rss = fitRssToAxes(box.rotation(), points);
+      nodes[index].rect[0] = rss.length[0];
+      nodes[index].rect[1] = rss.length[1];
       if (count <= options.leaf_triangles) {
         nodes[index].first = first;
         nodes[index].count = count;
@@ -164,17 +167,70 @@ void descend(const ObbTree& a, const ObbTree& b, const Pose& rel, Leaf&& leaf) {
   }
 }
 
-// A lower bound on the distance between two boxes: the widest gap between their projections
-// on the six face axes, and the gap between their circumscribed spheres (0 when they may
-// overlap).
-double boxGap(const Obbd& a, const Obbd& b) {
-  const Vec3d d = b.center - a.center;
-  double gap = length(d) - length(a.extent) - length(b.extent);
-  for (int i = 0; i < 3; ++i) {
-    gap = std::max(gap, std::abs(dot(d, a.axis[i])) - a.extent[i] - b.projectedRadius(a.axis[i]));
-    gap = std::max(gap, std::abs(dot(d, b.axis[i])) - a.projectedRadius(b.axis[i]) - b.extent[i]);
+// Node b's box in the frame of node a's box (b's mesh placed by `rel` in a's mesh frame):
+// r[i][j] = a.axis[i] · b.axis[j], t = b's centre in a's box coordinates.
+struct BoxPair {
+  Mat3<double> r;
+  Vec3d t;
+};
+
+inline BoxPair boxPair(const Obbd& a, const Obbd& b, const Pose& rel) {
+  BoxPair f;
+  const Vec3d d = rel.rotation * b.center + rel.translation - a.center;
+  f.t = {dot(a.axis[0], d), dot(a.axis[1], d), dot(a.axis[2], d)};
+  for (int j = 0; j < 3; ++j) {
+    const Vec3d bj = rel.rotation * b.axis[j];
+    for (int i = 0; i < 3; ++i) f.r[i][j] = dot(a.axis[i], bj);
   }
-  return std::max(0.0, gap);
+  return f;
+}
+
+// A lower bound on the distance between two boxes: the widest gap between their projections
+// on the six face axes (0 when they may overlap).
+inline double boxGap(const Vec3d& ea, const Vec3d& eb, const BoxPair& f) {
+  double gap = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double rb =
+        std::abs(f.r[i][0]) * eb.x + std::abs(f.r[i][1]) * eb.y + std::abs(f.r[i][2]) * eb.z;
+    gap = std::max(gap, std::abs(f.t[i]) - ea[i] - rb);
+  }
+  for (int j = 0; j < 3; ++j) {
+    const double s = f.r[0][j] * f.t.x + f.r[1][j] * f.t.y + f.r[2][j] * f.t.z;
+    const double ra =
+        std::abs(f.r[0][j]) * ea.x + std::abs(f.r[1][j]) * ea.y + std::abs(f.r[2][j]) * ea.z;
+    gap = std::max(gap, std::abs(s) - ra - eb[j]);
+  }
+  return gap;
+}
+
+// The distance bound of a node pair: the larger of the box gap and the RSS distance, or
+// +∞ as soon as the box gap reaches `cutoff` (the pair cannot improve on it).
+inline double nodeBound(const ObbTree::Node& a, const ObbTree::Node& b, const Pose& rel,
+                        double cutoff) {
+  const BoxPair f = boxPair(a.box, b.box, rel);
+  const double gap = boxGap(a.box.extent, b.box.extent, f);
+  if (gap >= cutoff) return std::numeric_limits<double>::infinity();
+  const double rect =
+      rectangleDistanceSquared(a.rect[0], a.rect[1], f.r, f.t, b.rect[0], b.rect[1]);
+  const double scale = length(a.box.center) + length(b.box.center) + length(rel.translation) +
+                       a.rect[0] + a.rect[1] + b.rect[0] + b.rect[1] + a.box.extent.z +
+                       b.box.extent.z;
+  return std::max(gap, distanceLowerBound(rect, a.box.extent.z, b.box.extent.z, scale));
+}
+
+// A lower bound on the distance between two triangles: how far one lies entirely on one side
+// of the other's plane (0 when both planes cut the other triangle, or for a zero-area one).
+double planeGap(const Triangle3d& a, const Triangle3d& b) {
+  auto side = [](const Triangle3d& t, const Triangle3d& o) {
+    const Vec3d n = t.normalTimesTwiceArea();
+    const double nn = length(n);
+    if (!(nn > 0)) return 0.0;
+    const double h0 = dot(n, o.v[0] - t.v[0]), h1 = dot(n, o.v[1] - t.v[0]),
+                 h2 = dot(n, o.v[2] - t.v[0]);
+    const double lo = std::min({h0, h1, h2}), hi = std::max({h0, h1, h2});
+    return std::max({0.0, lo, -hi}) / nn;
+  };
+  return std::max(side(a, b), side(b, a));
 }
 
 }  // namespace
@@ -270,7 +326,8 @@ TreeDistance minimumDistance(const ObbTree& a, const Pose& pa, const ObbTree& b,
   };
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
   auto push = [&](uint32_t ia, uint32_t ib) {
-    queue.push({boxGap(a.nodes()[ia].box, transformed(b.nodes()[ib].box, rel)), ia, ib});
+    const double bound = nodeBound(a.nodes()[ia], b.nodes()[ib], rel, best.distance);
+    if (bound < best.distance) queue.push({bound, ia, ib});
   };
   push(0, 0);
   Vec3d wa{}, wb{};  // witnesses in a's frame
@@ -284,6 +341,7 @@ TreeDistance minimumDistance(const ObbTree& a, const Pose& pa, const ObbTree& b,
       for (uint32_t j = nb.first; j < nb.first + nb.count; ++j) {
         const Triangle3d tb = transformed(b.triangles()[j], rel);
         for (uint32_t i = na.first; i < na.first + na.count; ++i) {
+          if (planeGap(a.triangles()[i], tb) >= best.distance) continue;
           const DistanceResult<double> r = distance(a.triangles()[i], tb);
           if (r.distance < best.distance) {
             best.distance = r.distance;

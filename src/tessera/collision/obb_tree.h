@@ -17,6 +17,7 @@
 #include "tessera/core/error.h"
 #include "tessera/core/mat.h"
 #include "tessera/geometry/obb.h"
+#include "tessera/geometry/rss.h"
 #include "tessera/geometry/triangle.h"
 #include "tessera/mesh/polygon_mesh.h"
 
@@ -26,7 +27,7 @@ enum class ObbSplit : uint8_t { kMean, kMedian };
 
 struct ObbTreeOptions {
   ObbSplit split = ObbSplit::kMean;
-  uint32_t leaf_triangles = 2;  // at most this many triangles per leaf (≥ 1)
+  uint32_t leaf_triangles = 1;  // at most this many triangles per leaf (≥ 1)
 };
 
 // A rigid placement: x_world = rotation · x + translation (rotation orthonormal).
@@ -37,11 +38,19 @@ struct Pose {
 
 class ObbTree {
  public:
+  // A node's box also carries a rectangle swept sphere in the same frame (tessera/geometry/
+  // rss.h: the rectangle of half-lengths `rect` in the plane of axes 0 and 1, the radius the
+  // box's extent along axis 2), the bound of the minimum-distance query.
   struct Node {
     Obbd box;
+    double rect[2] = {0, 0};
     uint32_t first = 0, count = 0;  // triangles [first, first + count) when a leaf
     uint32_t child = 0;             // else children at child and child + 1
     bool isLeaf() const { return count > 0; }
+    Rssd rss() const {
+      return {
+          box.center, {box.axis[0], box.axis[1], box.axis[2]}, {rect[0], rect[1]}, box.extent.z};
+    }
   };
 
   // Errors (naming the triangle) for an index outside the vertices or a non-finite
