@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "tessera/geometry/distance.h"
+#include "tessera/geometry/obb_fit.h"
 
 namespace tessera {
 namespace {
@@ -132,7 +133,7 @@ TEST(Rss, FittedRssHoldsItsPoints) {
     const Vec3d scale{1 + std::abs(n(rng)), 1 + std::abs(n(rng)), 0.3 * std::abs(n(rng))};
     for (Vec3d& p : points) p = Vec3d{n(rng) * scale.x, n(rng) * scale.y, n(rng) * scale.z};
     for (Vec3d& p : points) p = f[0] * p.x + f[1] * p.y + f[2] * p.z + Vec3d{3, -2, 1};
-    const Rssd r = fitRssToAxes(f, points);
+    const Rssd r = fitRss(fitObbToAxes(f, points), points);
     ASSERT_GE(r.length[0], 0);
     ASSERT_GE(r.length[1], 0);
     for (const Vec3d& p : points) {
@@ -145,7 +146,7 @@ TEST(Rss, FittedRssHoldsItsPoints) {
   }
   // A flat point set gets radius 0 and its exact bounding rectangle.
   const std::vector<Vec3d> flat{{-1, 0, 0}, {2, 1, 0}, {0, -3, 0}};
-  const Rssd r = fitRssToAxes(Mat3<double>::identity(), flat);
+  const Rssd r = fitRss(fitObbToAxes(Mat3<double>::identity(), flat), flat);
   EXPECT_EQ(r.radius, 0);
   EXPECT_DOUBLE_EQ(r.length[0], 1.5);
   EXPECT_DOUBLE_EQ(r.length[1], 2);

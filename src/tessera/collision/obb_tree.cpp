@@ -14,6 +14,37 @@ namespace tessera {
 
 namespace {
 
+// First and second moments of a set of points about a fixed origin: their sum and the sum of
+// their outer products (the six distinct entries). Sums of moments are the moments of the
+// union, so a node's covariance costs one addition per triangle. The covariance only picks the
+// box axes, whose extents are then fitted to the points themselves: the rounding of the
+// moments' cancellation can cost tightness, never containment.
+struct Moments {
+  Vec3d s{0, 0, 0};
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+
+  void add(const Vec3d& p) {
+    s = s + p;
+    xx += p.x * p.x, xy += p.x * p.y, xz += p.x * p.z;
+    yy += p.y * p.y, yz += p.y * p.z, zz += p.z * p.z;
+  }
+  Moments& operator+=(const Moments& o) {
+    s = s + o.s;
+    xx += o.xx, xy += o.xy, xz += o.xz, yy += o.yy, yz += o.yz, zz += o.zz;
+    return *this;
+  }
+  // Covariance times n (the eigenvectors do not depend on the scale) of n points.
+  Mat3<double> covariance(double n) const {
+    const Vec3d m = s / n;
+    return Mat3<double>::fromRows({xx - n * m.x * m.x, xy - n * m.x * m.y, xz - n * m.x * m.z},
+                                  {xy - n * m.x * m.y, yy - n * m.y * m.y, yz - n * m.y * m.z},
+                                  {xz - n * m.x * m.z, yz - n * m.y * m.z, zz - n * m.z * m.z});
+  }
+};
+
+// The box axes need not be exact eigenvectors: 1e-6 is far below what would loosen a box.
+constexpr double kAxisTolerance = 1e-6;
+
 // Builds over a permutation of the triangles (`order`), reordered in place as nodes split,
 // with the centroids precomputed: no triangle is copied until the tree order is final.
 struct Builder {
@@ -21,20 +52,22 @@ struct Builder {
   const std::vector<Triangle3d>& tris;
   std::vector<uint32_t> order;
   std::vector<Vec3d> centroids;
+  std::vector<Moments> moments;  // of each triangle's vertices, about the mesh's first vertex
   std::vector<ObbTree::Node>& nodes;
   std::vector<Vec3d> points;         // scratch
   std::vector<double> keys, sorted;  // scratch
   std::vector<uint32_t> moved;       // scratch
 
-  // A node's box: fitted by covariance (fitObb), except for a leaf of at most two triangles,
+  // A node's box: its axes are the eigenvectors of the covariance of its triangles' vertices
+  // (from the per-triangle moments, summed), except for a node of at most two triangles,
   // which gets the frame of its first triangle (its longest edge, the normal): tight for a
-  // single triangle and without an eigen-decomposition per leaf. A degenerate triangle falls
-  // back to the covariance fit.
+  // single triangle or a nearly flat pair and without an eigen-decomposition. A degenerate
+  // triangle falls back to the covariance.
   Obbd fit(uint32_t first, uint32_t count) {
     points.clear();
     for (uint32_t k = first; k < first + count; ++k)
       for (const Vec3d& v : tris[order[k]].v) points.push_back(v);
-    if (count <= std::min(options.leaf_triangles, 2u)) {
+    if (count <= 2) {
       const Triangle3d& t = tris[order[first]];
       int longest = 0;
       double best = -1;
@@ -48,7 +81,12 @@ struct Builder {
         return fitObbToAxes(Mat3<double>::fromRows(x, cross(z, x), z), points);
       }
     }
-    return fitObb(points);
+    Moments sum;
+    for (uint32_t k = first; k < first + count; ++k) sum += moments[order[k]];
+    Vec3d values;
+    Mat3<double> axes;
+    symmetricEigen(sum.covariance(3.0 * count), values, axes, kAxisTolerance);
+    return fitObbToAxes(axes, points);
   }
 
   // Node `index` over order[first, first + count): fit its box, then split the triangles by
@@ -67,9 +105,14 @@ struct Builder {
       const uint32_t index = task.index, first = task.first, count = task.count;
       const Obbd box = fit(first, count);
       nodes[index].box = box;
-      const Rssd rss = fitRssToAxes(box.rotation(), points);
-      nodes[index].rect[0] = rss.length[0];
-      nodes[index].rect[1] = rss.length[1];
+      // A single triangle is flat in its own frame: its rectangle is the box's face.
+      nodes[index].rect[0] = box.extent.x;
+      nodes[index].rect[1] = box.extent.y;
+      if (count > 1) {
+        const Rssd rss = fitRss(box, points);
+        nodes[index].rect[0] = rss.length[0];
+        nodes[index].rect[1] = rss.length[1];
+      }
       if (count <= options.leaf_triangles) {
         nodes[index].first = first;
         nodes[index].count = count;
@@ -259,12 +302,15 @@ Expected<ObbTree> ObbTree::build(const TriangleMesh& mesh, const ObbTreeOptions&
   if (n == 0) return tree;
   tree.nodes_.reserve(2 * n);
   tree.nodes_.emplace_back();
-  Builder b{options, tree.triangles_, {}, {}, tree.nodes_, {}, {}, {}, {}};
+  Builder b{options, tree.triangles_, {}, {}, {}, tree.nodes_, {}, {}, {}, {}};
   b.order.resize(n);
   b.centroids.resize(n);
+  b.moments.resize(n);
+  const Vec3d origin = tree.triangles_[0].v[0];
   for (uint32_t t = 0; t < uint32_t(n); ++t) {
     b.order[t] = t;
     b.centroids[t] = tree.triangles_[t].centroid();
+    for (const Vec3d& v : tree.triangles_[t].v) b.moments[t].add(v - origin);
   }
   b.build(uint32_t(n));
   // Triangles in tree order.

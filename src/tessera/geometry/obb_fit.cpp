@@ -7,16 +7,17 @@
 
 namespace tessera {
 
-void symmetricEigen(const Mat3<double>& input, Vec3d& values, Mat3<double>& vectors) {
+void symmetricEigen(const Mat3<double>& input, Vec3d& values, Mat3<double>& vectors,
+                    double tolerance) {
   double a[3][3], v[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) a[r][c] = 0.5 * (input[r][c] + input[c][r]);
   for (int sweep = 0; sweep < 50; ++sweep) {
     const double off = a[0][1] * a[0][1] + a[0][2] * a[0][2] + a[1][2] * a[1][2];
     const double diag = a[0][0] * a[0][0] + a[1][1] * a[1][1] + a[2][2] * a[2][2];
-    // Off-diagonal mass below 1e-20 of the diagonal's: eigenvectors to ~1e-10 (an OBB needs
-    // only some orthonormal frame; a closer fit just makes a tighter box).
-    if (off <= 1e-20 * diag || off == 0) break;
+    // Off-diagonal mass below tolerance² of the diagonal's: eigenvectors to ~tolerance (an
+    // OBB needs only some orthonormal frame; a closer fit just makes a tighter box).
+    if (off <= tolerance * tolerance * diag || off == 0) break;
     for (int p = 0; p < 2; ++p)
       for (int q = p + 1; q < 3; ++q) {
         if (a[p][q] == 0) continue;

@@ -12,8 +12,9 @@ namespace tessera {
 
 // Eigenvalues (descending) and unit eigenvectors (rows of `vectors`, right-handed) of a
 // symmetric 3 × 3 matrix, by cyclic Jacobi rotations (converges quadratically; stops when
-// the off-diagonal part is 1e-10 of the diagonal in norm, or after 50 sweeps).
-void symmetricEigen(const Mat3<double>& a, Vec3d& values, Mat3<double>& vectors);
+// the off-diagonal part is `tolerance` of the diagonal in norm, or after 50 sweeps).
+void symmetricEigen(const Mat3<double>& a, Vec3d& values, Mat3<double>& vectors,
+                    double tolerance = 1e-10);
 
 // The box whose axes are the eigenvectors of the covariance of `points` (about their mean)
 // and whose extents just hold them. Empty for no points; a degenerate point set (collinear,

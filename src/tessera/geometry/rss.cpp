@@ -111,29 +111,25 @@ constexpr T kMargin = T(4096) * std::numeric_limits<T>::epsilon();
 
 }  // namespace
 
-Rssd fitRssToAxes(const Mat3<double>& axes, std::span<const Vec3d> points) {
+Rssd fitRss(const Obbd& box, std::span<const Vec3d> points) {
   Rssd rss;
-  for (int i = 0; i < 3; ++i) rss.axis[i] = axes[i];
-  if (points.empty()) return rss;
-  Vec3d lo{std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
-           std::numeric_limits<double>::infinity()};
-  Vec3d hi = -lo;
-  for (const Vec3d& p : points) {
-    const Vec3d q{dot(axes[0], p), dot(axes[1], p), dot(axes[2], p)};
-    lo = min(lo, q);
-    hi = max(hi, q);
-  }
-  const Vec3d mid = (lo + hi) * 0.5;
-  rss.center = axes[0] * mid.x + axes[1] * mid.y + axes[2] * mid.z;
-  rss.radius = (hi.z - lo.z) * 0.5;
+  for (int i = 0; i < 3; ++i) rss.axis[i] = box.axis[i];
+  if (box.isEmpty()) return rss;
+  rss.center = box.center;
+  rss.radius = box.extent.z;
   // A point at height z above the rectangle is covered by the swept sphere while its in-plane
-  // overhang (dx, dy) has dx² + dy² ≤ r² − z²; dx, dy ≤ √((r² − z²) / 2) is enough.
-  double l0 = 0, l1 = 0;
+  // overhang (dx, dy) has dx² + dy² ≤ r² − z²; dx, dy ≤ √((r² − z²) / 2) is enough. The cap
+  // is at most r/√2, so the half-lengths start there and only points beyond them are looked at.
+  const double max_cap = rss.radius * std::sqrt(0.5);
+  double l0 = std::max(0.0, box.extent.x - max_cap), l1 = std::max(0.0, box.extent.y - max_cap);
   for (const Vec3d& p : points) {
-    const Vec3d q = Vec3d{dot(axes[0], p), dot(axes[1], p), dot(axes[2], p)} - mid;
-    const double cap = std::sqrt(std::max(0.0, (rss.radius * rss.radius - q.z * q.z) * 0.5));
-    l0 = std::max(l0, std::abs(q.x) - cap);
-    l1 = std::max(l1, std::abs(q.y) - cap);
+    const Vec3d d = p - box.center;
+    const double x = std::abs(dot(box.axis[0], d)), y = std::abs(dot(box.axis[1], d));
+    if (x <= l0 && y <= l1) continue;  // moves neither half-length
+    const double z = dot(box.axis[2], d);
+    const double cap = std::sqrt(std::max(0.0, (rss.radius * rss.radius - z * z) * 0.5));
+    l0 = std::max(l0, x - cap);
+    l1 = std::max(l1, y - cap);
   }
   rss.length[0] = l0;
   rss.length[1] = l1;

@@ -14,6 +14,7 @@
 
 #include "tessera/core/mat.h"
 #include "tessera/core/vec.h"
+#include "tessera/geometry/obb.h"
 
 namespace tessera {
 
@@ -28,12 +29,11 @@ struct RssT {
 using Rss = RssT<float>;
 using Rssd = RssT<double>;
 
-// An RSS with the given frame (rows of `axes`, orthonormal; the third row is the normal) that
-// holds `points`: the radius is half the points' range along the normal, the rectangle is
-// centred on the range's mid-point and each of its half-lengths is shrunk below the range
-// where the sphere's cap still covers the points. Every point lies within the RSS (to rounding).
-// No points give a zero RSS at the origin.
-Rssd fitRssToAxes(const Mat3<double>& axes, std::span<const Vec3d> points);
+// The RSS in the frame of `box` that holds `points` (which the box holds): centred on the
+// box, its radius the box's extent along the normal, each rectangle half-length shrunk below
+// the box's where the sphere's cap still covers the points. Every point lies within the RSS (to
+// rounding). An empty box gives a zero RSS at the origin.
+Rssd fitRss(const Obbd& box, std::span<const Vec3d> points);
 
 // The squared distance between two rectangles (the RSS with radius 0): 0 when they touch or
 // cross. Exact in real arithmetic (the minimum over the 16 edge pairs, the 8 corners against
