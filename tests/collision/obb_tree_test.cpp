@@ -66,6 +66,15 @@ TEST(ObbFit, BoxHoldsItsPointsAndFollowsAnElongatedCloud) {
   EXPECT_TRUE(fitObb(std::vector<Vec3d>{}).isEmpty());
 }
 
+// Within the radius of the rectangle (the distance bound of minimumDistance relies on it).
+bool holds(const Rssd& r, const Vec3d& p, double tol = 1e-9) {
+  const Vec3d d = p - r.center;
+  const double x = std::max(0.0, std::abs(dot(d, r.axis[0])) - r.length[0]);
+  const double y = std::max(0.0, std::abs(dot(d, r.axis[1])) - r.length[1]);
+  const double z = dot(d, r.axis[2]);
+  return std::sqrt(x * x + y * y + z * z) <= r.radius + tol;
+}
+
 Pose randomPose(std::mt19937& rng, double spread) {
   std::uniform_real_distribution<double> u(-1, 1);
   const Quat<double> q =
@@ -83,38 +92,51 @@ TEST(ObbTree, EveryNodeHoldsItsTrianglesAndLeavesPartitionTheMesh) {
   const TriangleMesh m = *torus(1, 0.35f, 40, 16);
   for (ObbSplit split : {ObbSplit::kMean, ObbSplit::kMedian}) {
     for (uint32_t leaf : {1u, 4u}) {
-      const ObbTree tree = *ObbTree::build(m, {split, leaf});
-      std::vector<int> seen(m.triangleCount(), 0);
-      // Walk down from the root, checking every descendant triangle against each box.
-      std::vector<uint32_t> stack{0};
-      while (!stack.empty()) {
-        const ObbTree::Node& n = tree.nodes()[stack.back()];
-        stack.pop_back();
-        if (n.isLeaf()) {
-          ASSERT_LE(n.count, leaf);
-          for (uint32_t i = n.first; i < n.first + n.count; ++i) {
-            ++seen[tree.triangleId(i)];
-            for (const Vec3d& v : tree.triangles()[i].v) ASSERT_TRUE(holds(n.box, v));
-          }
-          continue;
+      for (bool aligned : {false, true}) {
+        const ObbTree tree = *ObbTree::build(m, {split, leaf, aligned});
+        if (aligned) {  // an AABB tree's boxes are the coordinate axes, in some cyclic order
+          for (const ObbTree::Node& n : tree.nodes())
+            for (const Vec3d& axis : n.box.axis)
+              ASSERT_EQ(std::abs(axis.x) + std::abs(axis.y) + std::abs(axis.z), 1.0);
         }
-        // The children's triangles are inside this node's box too.
-        std::vector<uint32_t> sub{n.child, n.child + 1};
-        while (!sub.empty()) {
-          const ObbTree::Node& c = tree.nodes()[sub.back()];
-          sub.pop_back();
-          if (c.isLeaf()) {
-            for (uint32_t i = c.first; i < c.first + c.count; ++i)
-              for (const Vec3d& v : tree.triangles()[i].v) ASSERT_TRUE(holds(n.box, v));
-          } else {
-            sub.push_back(c.child);
-            sub.push_back(c.child + 1);
+        std::vector<int> seen(m.triangleCount(), 0);
+        // Walk down from the root, checking every descendant triangle against each box.
+        std::vector<uint32_t> stack{0};
+        while (!stack.empty()) {
+          const ObbTree::Node& n = tree.nodes()[stack.back()];
+          stack.pop_back();
+          if (n.isLeaf()) {
+            ASSERT_LE(n.count, leaf);
+            for (uint32_t i = n.first; i < n.first + n.count; ++i) {
+              ++seen[tree.triangleId(i)];
+              for (const Vec3d& v : tree.triangles()[i].v) {
+                ASSERT_TRUE(holds(n.box, v));
+                ASSERT_TRUE(holds(n.rss(), v));
+              }
+            }
+            continue;
           }
+          // The children's triangles are inside this node's box too.
+          std::vector<uint32_t> sub{n.child, n.child + 1};
+          while (!sub.empty()) {
+            const ObbTree::Node& c = tree.nodes()[sub.back()];
+            sub.pop_back();
+            if (c.isLeaf()) {
+              for (uint32_t i = c.first; i < c.first + c.count; ++i)
+                for (const Vec3d& v : tree.triangles()[i].v) {
+                  ASSERT_TRUE(holds(n.box, v));
+                  ASSERT_TRUE(holds(n.rss(), v));
+                }
+            } else {
+              sub.push_back(c.child);
+              sub.push_back(c.child + 1);
+            }
+          }
+          stack.push_back(n.child);
+          stack.push_back(n.child + 1);
         }
-        stack.push_back(n.child);
-        stack.push_back(n.child + 1);
+        for (int s : seen) ASSERT_EQ(s, 1);
       }
-      for (int s : seen) ASSERT_EQ(s, 1);
     }
   }
 }
@@ -126,8 +148,9 @@ TEST(ObbTree, BooleanAndContactsEqualAllPairsTriangleTests) {
   int colliding = 0;
   for (ObbSplit split : {ObbSplit::kMean, ObbSplit::kMedian}) {
     for (uint32_t leaf : {1u, 3u}) {
-      const ObbTree ta = *ObbTree::build(a, {split, leaf});
-      const ObbTree tb = *ObbTree::build(b, {split, leaf});
+      const bool aligned = leaf == 3;  // the AABB tree with one of the leaf sizes
+      const ObbTree ta = *ObbTree::build(a, {split, leaf, aligned});
+      const ObbTree tb = *ObbTree::build(b, {split, leaf, aligned});
       for (int trial = 0; trial < 150; ++trial) {
         const Pose pa = randomPose(rng, 0.3), pb = randomPose(rng, 2.2);
         // Brute force over all triangle pairs, in world space.
@@ -176,10 +199,13 @@ TEST(ObbTree, MinimumDistanceEqualsAllPairsMinimum) {
   };
   std::mt19937 rng(77);
   int touching = 0;
-  for (ObbSplit split : {ObbSplit::kMean, ObbSplit::kMedian}) {
-    const ObbTree ta = *ObbTree::build(a, {split, 2});
-    const ObbTree tb = *ObbTree::build(b, {split, 2});
-    for (int trial = 0; trial < 80; ++trial) {
+  for (int variant = 0; variant < 4; ++variant) {
+    // Mean and median splits, one and two triangles per leaf, OBB and AABB trees.
+    const ObbTreeOptions options{variant % 2 ? ObbSplit::kMedian : ObbSplit::kMean,
+                                 variant < 2 ? 1u : 2u, variant == 3};
+    const ObbTree ta = *ObbTree::build(a, options);
+    const ObbTree tb = *ObbTree::build(b, options);
+    for (int trial = 0; trial < 50; ++trial) {
       const Pose pa = randomPose(rng, 0.2), pb = randomPose(rng, 3.0);
       double ref = std::numeric_limits<double>::infinity();
       for (uint32_t i = 0; i < a.triangleCount(); ++i)

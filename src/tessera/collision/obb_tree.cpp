@@ -67,6 +67,16 @@ struct Builder {
     points.clear();
     for (uint32_t k = first; k < first + count; ++k)
       for (const Vec3d& v : tris[order[k]].v) points.push_back(v);
+    if (options.axis_aligned) {
+      // The coordinate axes, cycled (keeping them right-handed) so that the thinnest is the
+      // third: the normal of the node's rectangle swept sphere.
+      const Obbd box = fitObbToAxes(Mat3<double>::identity(), points);
+      const int k = box.extent.x <= std::min(box.extent.y, box.extent.z)
+                        ? 0
+                        : (box.extent.y <= box.extent.z ? 1 : 2);
+      const Mat3<double> id = Mat3<double>::identity();
+      return fitObbToAxes(Mat3<double>::fromRows(id[(k + 1) % 3], id[(k + 2) % 3], id[k]), points);
+    }
     if (count <= 2) {
       const Triangle3d& t = tris[order[first]];
       int longest = 0;

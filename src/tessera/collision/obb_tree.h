@@ -1,4 +1,5 @@
-// OBB trees over triangle meshes and the tree-versus-tree boolean query — seed 002 §10
+// OBB trees (and AABB trees) over triangle meshes and the tree-versus-tree boolean query — seed 002
+// §10
 // ("OBB trees": a top-down tree of oriented boxes fitted to the triangles' vertices by their
 // covariance, split by the mean or the median of the projected centroids along the box's
 // longest axis; "double recursion": two trees are tested by descending both, box against box
@@ -28,6 +29,10 @@ enum class ObbSplit : uint8_t { kMean, kMedian };
 struct ObbTreeOptions {
   ObbSplit split = ObbSplit::kMean;
   uint32_t leaf_triangles = 1;  // at most this many triangles per leaf (≥ 1)
+  // An AABB tree: every box has the mesh frame's axes (fitted to the points' coordinate
+  // ranges, split along its longest side). Cheaper to build, looser than covariance boxes;
+  // the queries are the same (a posed AABB is an OBB in the other mesh's frame).
+  bool axis_aligned = false;
 };
 
 // A rigid placement: x_world = rotation · x + translation (rotation orthonormal).
