@@ -15,9 +15,11 @@
 // standard normals, normalised) and a translation of length uniform in [0, 1.2 D] in a uniformly
 // random direction (three normals, normalised). Tessera gets them as Pose, FCL as Transform3d
 // with the same rotation matrix and translation.
-//   build/armadillo   Tessera: ObbTree::build (mean split, one triangle per leaf)
+//   build/armadillo   Tessera: ObbTree::build (mean split, one triangle per leaf) on all
+//                     threads (the subtrees below the top four levels in parallel), and
+//                     build/armadillo/tessera_1thread the same on one thread;
 //                     FCL: beginModel / addSubModel / endModel (its default, mean split, one
-//                     triangle per leaf); both without the destructor
+//                     triangle per leaf); none with the destructor; wall-clock time
 //   boolean           every pose once per iteration, counting the colliding ones: collide()
 //                     vs fcl::collide with the default CollisionRequest (boolean, one contact)
 //   distance          the first 500 poses where B does not touch A: minimumDistance() vs
@@ -29,10 +31,10 @@
 //                     contacts() returns); contacts/fcl_points is the same with enable_contact
 //                     on (FCL also computes contact points, normal and depth, up to two
 //                     contacts per pair), for reference only
-// All single-threaded, CPU time. Before the runs, outside any timing, every query is made once by
-// both libraries and the answers compared: boolean disagreements and the collide fraction,
-// the worst relative distance difference (tolerance 1e-6), the poses whose contact pair sets
-// differ. After the runs a table of medians and tessera/fcl ratios.
+// Queries single-threaded, CPU time. Before the runs, outside any timing, every query is made once
+// by both libraries and the answers compared: boolean disagreements and the collide fraction, the
+// worst relative distance difference (tolerance 1e-6), the poses whose contact pair sets differ.
+// After the runs a table of medians and tessera/fcl ratios.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -48,6 +50,7 @@
 
 #include "median_reporter.h"
 #include "tessera/collision/obb_tree.h"
+#include "tessera/core/parallel.h"
 #include "tessera/geometry/aabb.h"
 #include "tessera/mesh/io/mesh_io.h"
 #include "tessera/mesh/triangulate.h"
@@ -176,9 +179,11 @@ void queryRate(benchmark::State& state, size_t queries) {
 // ---------------------------------------------------------------------------------------------
 // Tessera
 
-void bmTesseraBuild(benchmark::State& state) {
+// threads: 0 = all (the build splits the subtrees below its top levels over the threads).
+void bmTesseraBuild(benchmark::State& state, int threads) {
   if (!ready(state)) return;
   const Setup& s = setup();
+  const ThreadLimit limit(threads);
   for (auto _ : state) {
     Expected<ObbTree> t = ObbTree::build(s.a);
     benchmark::DoNotOptimize(t->nodes().data());
@@ -459,7 +464,8 @@ class RatioReporter : public tessera::bench::MedianReporter {
   void printTable(const std::map<std::string, std::string>& agreement) const {
     const Setup& s = setup();
     std::printf(
-        "\nmedians, CPU ms per iteration and queries/s, one thread; A = armadillo (%zu "
+        "\nmedians, ms per iteration (wall for builds, CPU for queries) and queries/s, queries on "
+        "one thread; A = armadillo (%zu "
         "triangles), B = bunny00 (%zu triangles), %zu poses\n",
         s.a.triangleCount(), s.b.triangleCount(), s.poses.size());
     std::printf("%-20s %8s %10s %10s %12s %12s %9s\n", "benchmark", "queries", "tessera ms",
@@ -469,20 +475,26 @@ class RatioReporter : public tessera::bench::MedianReporter {
       auto it = r->counters.find("queries/s");
       return it == r->counters.end() ? 0.0 : it->second;
     };
+    // Builds: wall ms; queries: CPU ms.
     auto line = [&](const char* label, size_t queries, const std::string& t, const std::string& f) {
       const Row *a = find(t), *b = find(f);
       const double qa = q(a), qb = q(b);
-      std::printf("%-20s %8zu %10.3f %10.3f %12.5g %12.5g %9.3f\n", label, queries, a ? a->cpu : 0,
-                  b ? b->cpu : 0, qa, qb, qb > 0 ? qa / qb : 0);
+      const bool wall = t.rfind("build/", 0) == 0;
+      auto ms = [&](const Row* r) { return r ? (wall ? r->real : r->cpu) : 0; };
+      std::printf("%-20s %8zu %10.3f %10.3f %12.5g %12.5g %9.3f\n", label, queries, ms(a), ms(b),
+                  qa, qb, qb > 0 ? qa / qb : 0);
     };
     line("build/armadillo", 1, "build/armadillo/tessera", "build/armadillo/fcl");
+    line("build (1 thread)", 1, "build/armadillo/tessera_1thread", "build/armadillo/fcl");
     line("boolean", s.poses.size(), "boolean/tessera", "boolean/fcl");
     line("distance", s.separate.size(), "distance/tessera", "distance/fcl");
     line("contacts", s.touching.size(), "contacts/tessera", "contacts/fcl");
     line("contacts (points)", s.touching.size(), "contacts/tessera", "contacts/fcl_points");
-    const Row *bt = find("build/armadillo/tessera"), *bf = find("build/armadillo/fcl");
-    if (bt && bf && bf->cpu > 0)
-      std::printf("build time ratio tessera/fcl: %.3f\n", bt->cpu / bf->cpu);
+    const Row *bt = find("build/armadillo/tessera"), *b1 = find("build/armadillo/tessera_1thread"),
+              *bf = find("build/armadillo/fcl");
+    if (bt && b1 && bf && bf->real > 0)
+      std::printf("build wall-time ratio tessera/fcl: %.3f (%d threads), %.3f (1 thread)\n",
+                  bt->real / bf->real, hardwareThreads(), b1->real / bf->real);
     std::printf("T/F q/s = tessera / fcl queries per second (> 1: tessera faster)\n");
     for (const auto& [k, v] : agreement) std::printf("agreement %-9s %s\n", k.c_str(), v.c_str());
   }
@@ -508,9 +520,13 @@ int main(int argc, char** argv) {
     return benchmark::RegisterBenchmark(name, fn)->Unit(benchmark::kMillisecond);
   };
   // Each Tessera benchmark followed by its FCL peer.
-  reg("build/armadillo/tessera", bmTesseraBuild);
+  // Builds are timed by the wall clock (Tessera's uses the threads; FCL's one).
+  reg("build/armadillo/tessera", [](benchmark::State& s) { bmTesseraBuild(s, 0); })->UseRealTime();
+  reg("build/armadillo/tessera_1thread", [](benchmark::State& s) {
+    bmTesseraBuild(s, 1);
+  })->UseRealTime();
 #ifdef TESSERA_HAVE_FCL
-  reg("build/armadillo/fcl", bmFclBuild);
+  reg("build/armadillo/fcl", bmFclBuild)->UseRealTime();
 #endif
   reg("boolean/tessera", bmTesseraBoolean);
 #ifdef TESSERA_HAVE_FCL

@@ -6,6 +6,7 @@
 #include <limits>
 #include <queue>
 
+#include "tessera/core/parallel.h"
 #include "tessera/geometry/distance.h"
 #include "tessera/geometry/obb_fit.h"
 #include "tessera/geometry/separating_axis.h"
@@ -42,18 +43,34 @@ struct Moments {
   }
 };
 
+// Meshes of at least kParallelTriangles are built in parallel below the top kParallelDepth
+// levels (16 subtrees).
+constexpr uint32_t kParallelDepth = 4;
+constexpr size_t kParallelTriangles = 4096;
+
 // The box axes need not be exact eigenvectors: 1e-6 is far below what would loosen a box.
 constexpr double kAxisTolerance = 1e-6;
 
-// Builds over a permutation of the triangles (`order`), reordered in place as nodes split,
-// with the centroids precomputed: no triangle is copied until the tree order is final.
-struct Builder {
+// The triangles shared by every builder: the permutation `order` (reordered in place as nodes
+// split; builders work on disjoint ranges of it), with the centroids and moments precomputed,
+// so that no triangle is copied until the tree order is final.
+struct BuildInput {
   const ObbTreeOptions& options;
   const std::vector<Triangle3d>& tris;
   std::vector<uint32_t> order;
   std::vector<Vec3d> centroids;
   std::vector<Moments> moments;  // of each triangle's vertices, about the mesh's first vertex
-  std::vector<ObbTree::Node>& nodes;
+};
+
+// A range of order[] still to be built: the node `index` over order[first, first + count).
+struct BuildTask {
+  uint32_t index, first, count, depth;
+};
+
+// Builds nodes into its own array, with its own scratch.
+struct Builder {
+  BuildInput& in;
+  std::vector<ObbTree::Node> nodes;
   std::vector<Vec3d> points;         // scratch
   std::vector<double> keys, sorted;  // scratch
   std::vector<uint32_t> moved;       // scratch
@@ -66,8 +83,8 @@ struct Builder {
   Obbd fit(uint32_t first, uint32_t count) {
     points.clear();
     for (uint32_t k = first; k < first + count; ++k)
-      for (const Vec3d& v : tris[order[k]].v) points.push_back(v);
-    if (options.axis_aligned) {
+      for (const Vec3d& v : in.tris[in.order[k]].v) points.push_back(v);
+    if (in.options.axis_aligned) {
       // The coordinate axes, cycled (keeping them right-handed) so that the thinnest is the
       // third: the normal of the node's rectangle swept sphere.
       const Obbd box = fitObbToAxes(Mat3<double>::identity(), points);
@@ -78,7 +95,7 @@ struct Builder {
       return fitObbToAxes(Mat3<double>::fromRows(id[(k + 1) % 3], id[(k + 2) % 3], id[k]), points);
     }
     if (count <= 2) {
-      const Triangle3d& t = tris[order[first]];
+      const Triangle3d& t = in.tris[in.order[first]];
       int longest = 0;
       double best = -1;
       for (int e = 0; e < 3; ++e) {
@@ -92,49 +109,52 @@ struct Builder {
       }
     }
     Moments sum;
-    for (uint32_t k = first; k < first + count; ++k) sum += moments[order[k]];
+    for (uint32_t k = first; k < first + count; ++k) sum += in.moments[in.order[k]];
     Vec3d values;
     Mat3<double> axes;
     symmetricEigen(sum.covariance(3.0 * count), values, axes, kAxisTolerance);
     return fitObbToAxes(axes, points);
   }
 
-  // Node `index` over order[first, first + count): fit its box, then split the triangles by
-  // their centroids projected on the box's longest axis (at the mean or the median), trying
-  // the other axes when one side would be empty, and halving by count when every centroid
-  // projects to one value. An explicit stack, not recursion: a skewed mesh may give a deep
-  // tree.
-  void build(uint32_t root_count) {
-    struct Task {
-      uint32_t index, first, count;
-    };
-    std::vector<Task> tasks{{0, 0, root_count}};
+  // Builds the subtree of `root` (a node already in `nodes`): fit its box, then split the
+  // triangles by their centroids projected on the box's longest axis (at the mean or the
+  // median), trying the other axes when one side would be empty, and halving by count when
+  // every centroid projects to one value. Ranges reaching depth `stop_depth` are not built but
+  // handed to `frontier` (when given). An explicit stack, not recursion: a skewed mesh may
+  // give a deep tree.
+  void build(const BuildTask& root, uint32_t stop_depth, std::vector<BuildTask>* frontier) {
+    std::vector<BuildTask> tasks{root};
     while (!tasks.empty()) {
-      const Task task = tasks.back();
+      const BuildTask task = tasks.back();
       tasks.pop_back();
       const uint32_t index = task.index, first = task.first, count = task.count;
+      if (frontier && task.depth == stop_depth && count > in.options.leaf_triangles) {
+        frontier->push_back(task);
+        continue;
+      }
       const Obbd box = fit(first, count);
-      nodes[index].box = box;
+      ObbTree::Node& node = nodes[index];
+      node.box = box;
       // A single triangle is flat in its own frame: its rectangle is the box's face.
-      nodes[index].rect[0] = box.extent.x;
-      nodes[index].rect[1] = box.extent.y;
+      node.rect[0] = box.extent.x;
+      node.rect[1] = box.extent.y;
       if (count > 1) {
         const Rssd rss = fitRss(box, points);
-        nodes[index].rect[0] = rss.length[0];
-        nodes[index].rect[1] = rss.length[1];
+        node.rect[0] = rss.length[0];
+        node.rect[1] = rss.length[1];
       }
-      if (count <= options.leaf_triangles) {
-        nodes[index].first = first;
-        nodes[index].count = count;
+      if (count <= in.options.leaf_triangles) {
+        node.first = first;
+        node.count = count;
         continue;
       }
       const uint32_t mid = split(box, first, count);
       const uint32_t child = uint32_t(nodes.size());
-      nodes[index].child = child;
+      node.child = child;
       nodes.emplace_back();
       nodes.emplace_back();
-      tasks.push_back({child + 1, mid, first + count - mid});
-      tasks.push_back({child, first, mid - first});
+      tasks.push_back({child + 1, mid, first + count - mid, task.depth + 1});
+      tasks.push_back({child, first, mid - first, task.depth + 1});
     }
   }
 
@@ -143,13 +163,13 @@ struct Builder {
   uint32_t split(const Obbd& box, uint32_t first, uint32_t count) {
     int axes[3] = {0, 1, 2};
     std::sort(axes, axes + 3, [&](int i, int j) { return box.extent[i] > box.extent[j]; });
-    uint32_t* begin = order.data() + first;
+    uint32_t* begin = in.order.data() + first;
     for (int axis : axes) {
       const Vec3d dir = box.axis[axis];
       keys.resize(count);
-      for (uint32_t k = 0; k < count; ++k) keys[k] = dot(dir, centroids[begin[k]]);
+      for (uint32_t k = 0; k < count; ++k) keys[k] = dot(dir, in.centroids[begin[k]]);
       double at;
-      if (options.split == ObbSplit::kMedian) {
+      if (in.options.split == ObbSplit::kMedian) {
         sorted.assign(keys.begin(), keys.end());
         std::nth_element(sorted.begin(), sorted.begin() + count / 2, sorted.end());
         at = sorted[count / 2];
@@ -323,24 +343,51 @@ Expected<ObbTree> ObbTree::build(const TriangleMesh& mesh, const ObbTreeOptions&
     tree.ids_[t] = uint32_t(t);
   }
   if (n == 0) return tree;
-  tree.nodes_.reserve(2 * n);
-  tree.nodes_.emplace_back();
-  Builder b{options, tree.triangles_, {}, {}, {}, tree.nodes_, {}, {}, {}, {}};
-  b.order.resize(n);
-  b.centroids.resize(n);
-  b.moments.resize(n);
+  BuildInput in{options, tree.triangles_, {}, {}, {}};
+  in.order.resize(n);
+  in.centroids.resize(n);
+  in.moments.resize(n);
   const Vec3d origin = tree.triangles_[0].v[0];
   for (uint32_t t = 0; t < uint32_t(n); ++t) {
-    b.order[t] = t;
-    b.centroids[t] = tree.triangles_[t].centroid();
-    for (const Vec3d& v : tree.triangles_[t].v) b.moments[t].add(v - origin);
+    in.order[t] = t;
+    in.centroids[t] = tree.triangles_[t].centroid();
+    for (const Vec3d& v : tree.triangles_[t].v) in.moments[t].add(v - origin);
   }
-  b.build(uint32_t(n));
+  // The top kParallelDepth levels in order, then the subtrees below them in parallel, each in
+  // its own array, appended in frontier order: the layout does not depend on the threads.
+  Builder top{in, {}, {}, {}, {}, {}};
+  top.nodes.reserve(2 * n);
+  top.nodes.emplace_back();
+  std::vector<BuildTask> frontier;
+  top.build({0, 0, uint32_t(n), 0}, n >= kParallelTriangles ? kParallelDepth : UINT32_MAX,
+            &frontier);
+  std::vector<std::vector<ObbTree::Node>> subtrees(frontier.size());
+  parallelFor(frontier.size(), 1, [&](size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i) {
+      Builder sub{in, {}, {}, {}, {}, {}};
+      sub.nodes.reserve(2 * size_t(frontier[i].count));
+      sub.nodes.emplace_back();
+      sub.build({0, frontier[i].first, frontier[i].count, 0}, 0, nullptr);
+      subtrees[i] = std::move(sub.nodes);
+    }
+  });
+  tree.nodes_ = std::move(top.nodes);
+  for (size_t i = 0; i < frontier.size(); ++i) {
+    // The subtree's root takes its slot; the rest follow, child indices shifted.
+    const uint32_t shift = uint32_t(tree.nodes_.size()) - 1;
+    auto placed = [&](ObbTree::Node node) {
+      if (!node.isLeaf()) node.child += shift;
+      return node;
+    };
+    tree.nodes_[frontier[i].index] = placed(subtrees[i][0]);
+    for (size_t k = 1; k < subtrees[i].size(); ++k) tree.nodes_.push_back(placed(subtrees[i][k]));
+  }
+  const std::vector<uint32_t>& order = in.order;
   // Triangles in tree order.
   std::vector<Triangle3d> ordered(n);
   for (size_t k = 0; k < n; ++k) {
-    ordered[k] = tree.triangles_[b.order[k]];
-    tree.ids_[k] = b.order[k];
+    ordered[k] = tree.triangles_[order[k]];
+    tree.ids_[k] = order[k];
   }
   tree.triangles_ = std::move(ordered);
   return tree;
