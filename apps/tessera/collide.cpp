@@ -5,8 +5,11 @@
 //   --pose "qw,qx,qy,qz,tx,ty,tz"   one pose (default: the identity)
 //   --poses FILE --out FILE          one `idx qw qx qy qz tx ty tz` per line (`#` lines and
 //                                    blank lines ignored); writes one `idx result` line per pose
-//   --mode boolean|contacts|distance result: 1/0, the number of contacting triangle pairs, or
-//                                    the minimum distance (0 for colliding poses)
+//   --mode boolean|contacts|distance|penetration
+//                                    result: 1/0, the number of contacting triangle pairs, the
+//                                    minimum distance (0 for colliding poses), or the penetration
+//                                    depth estimate (collision/penetration.h; 0 when apart)
+//   --tree obb|aabb                  the bounding-volume tree (default obb)
 //   --threads N, --json              {"build_ms", "queries", "queries_per_s", "colliding"}
 //
 // Exit 1 for a bad mesh file or pose file (the message names the file and line), 2 for bad
@@ -25,6 +28,7 @@
 #include "command.h"
 #include "scene_loader.h"
 #include "tessera/collision/obb_tree.h"
+#include "tessera/collision/penetration.h"
 #include "tessera/core/parallel.h"
 #include "tessera/core/quat.h"
 
@@ -36,6 +40,7 @@ struct CollideOptions {
   std::string pose;
   std::string poses, out;
   std::string mode = "boolean";
+  std::string tree = "obb";
   int threads = 0;
   bool json = false;
 };
@@ -104,8 +109,12 @@ std::string formatDistance(double d) {
 }
 
 int run(const CollideOptions& o) {
-  if (o.mode != "boolean" && o.mode != "contacts" && o.mode != "distance")
-    throw UsageError{fmt::format("--mode wants boolean, contacts or distance, not '{}'", o.mode)};
+  if (o.mode != "boolean" && o.mode != "contacts" && o.mode != "distance" &&
+      o.mode != "penetration")
+    throw UsageError{
+        fmt::format("--mode wants boolean, contacts, distance or penetration, not '{}'", o.mode)};
+  if (o.tree != "obb" && o.tree != "aabb")
+    throw UsageError{fmt::format("--tree wants obb or aabb, not '{}'", o.tree)};
   if (!o.poses.empty() && !o.pose.empty())
     throw UsageError{"--pose and --poses exclude each other"};
   if (!o.out.empty() && o.poses.empty()) throw UsageError{"--out needs --poses"};
@@ -131,7 +140,9 @@ int run(const CollideOptions& o) {
       std::fprintf(stderr, "tessera collide: %s\n", mesh.status().message().c_str());
       return kExitBadInput;
     }
-    auto tree = ObbTree::build(*mesh);
+    ObbTreeOptions tree_options;
+    tree_options.axis_aligned = o.tree == "aabb";
+    auto tree = ObbTree::build(*mesh, tree_options);
     if (!tree) {
       std::fprintf(stderr, "tessera collide: %s: %s\n", paths[k]->c_str(),
                    tree.status().message().c_str());
@@ -150,6 +161,8 @@ int run(const CollideOptions& o) {
         result[i] = collide(trees[0], {}, trees[1], pb) ? 1 : 0;
       else if (o.mode == "contacts")
         result[i] = double(contacts(trees[0], {}, trees[1], pb).size());
+      else if (o.mode == "penetration")
+        result[i] = penetration(trees[0], {}, trees[1], pb).depth;
       else
         result[i] = minimumDistance(trees[0], {}, trees[1], pb).distance;
     }
@@ -158,7 +171,8 @@ int run(const CollideOptions& o) {
   size_t colliding = 0;
   for (double r : result) colliding += o.mode == "distance" ? r == 0 : r > 0;
   auto text = [&](size_t i) {
-    return o.mode == "distance" ? formatDistance(result[i]) : fmt::format("{}", result[i]);
+    return o.mode == "distance" || o.mode == "penetration" ? formatDistance(result[i])
+                                                           : fmt::format("{}", result[i]);
   };
   if (!o.poses.empty()) {
     std::string lines;
@@ -196,7 +210,8 @@ Action addCollide(CLI::App& app) {
   sub->add_option("--poses", o->poses, "File of `idx qw qx qy qz tx ty tz` lines")
       ->check(CLI::ExistingFile);
   sub->add_option("--out", o->out, "Results, one `idx result` line per pose");
-  sub->add_option("--mode", o->mode, "boolean, contacts or distance");
+  sub->add_option("--mode", o->mode, "boolean, contacts, distance or penetration");
+  sub->add_option("--tree", o->tree, "Bounding-volume tree: obb or aabb");
   sub->add_option("--threads", o->threads, "Threads (0: all)")->check(CLI::Range(0, 1024));
   sub->add_flag("--json", o->json, "Print build time and query rate as JSON");
   return [o] { return run(*o); };

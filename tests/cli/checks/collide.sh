@@ -21,6 +21,13 @@ check collide-apart 0 "$bin" collide "$cd_/cube.off" "$cd_/cube.off" --pose 1,0,
 expect_grep collide-apart-out "$tmp/out" "^colliding 0$"
 check collide-distance 0 "$bin" collide "$cd_/cube.off" "$cd_/cube.off" --pose 1,0,0,0,4,0,0 --mode distance
 expect_grep collide-distance-out "$tmp/out" "^distance 2$"
+# B at (1.5, 0.5, 0.5): its corner (0.5, −0.5, −0.5) is 0.5 deep in A, A's (1, 1, 1) 0.5 in B.
+check collide-penetration 0 "$bin" collide "$cd_/cube.off" "$cd_/cube.off" --pose 1,0,0,0,1.5,0.5,0.5 --mode penetration
+expect_grep collide-penetration-out "$tmp/out" "^penetration 0.5$"
+check collide-penetration-apart 0 "$bin" collide "$cd_/cube.off" "$cd_/cube.off" --pose 1,0,0,0,4,0,0 --mode penetration
+expect_grep collide-penetration-apart-out "$tmp/out" "^penetration 0$"
+check collide-aabb-tree 0 "$bin" collide "$cd_/cube.off" "$cd_/cube.off" --pose 1,0,0,0,1.5,0,0 --tree aabb
+expect_grep collide-aabb-tree-out "$tmp/out" "^colliding 1$"
 check collide-poses-boolean 0 "$bin" collide "$cd_/cube.off" "$cd_/cube.off" --poses "$cd_/poses.txt" --out "$cd_/b.txt"
 check collide-poses-boolean-out 0 test "$(cat "$cd_/b.txt" | tr '\n' ' ')" = "0 1 1 0 7 0 9 1 "
 check collide-poses-distance 0 "$bin" collide "$cd_/cube.off" "$cd_/cube.off" --poses "$cd_/poses.txt" --out "$cd_/d.txt" --mode distance
@@ -50,6 +57,7 @@ echo "OFF garbage" >"$cd_/broken.off"
 check collide-bad-mesh 1 "$bin" collide "$cd_/broken.off" "$cd_/cube.off"
 expect_grep collide-bad-mesh-named "$tmp/err" "broken.off"
 check collide-bad-mode 2 "$bin" collide "$cd_/cube.off" "$cd_/cube.off" --mode nearest
+check collide-bad-tree 2 "$bin" collide "$cd_/cube.off" "$cd_/cube.off" --tree kdop
 check collide-bad-pose 2 "$bin" collide "$cd_/cube.off" "$cd_/cube.off" --pose 1,0,0
 check collide-pose-and-poses 2 "$bin" collide "$cd_/cube.off" "$cd_/cube.off" --pose 1,0,0,0,0,0,0 --poses "$cd_/poses.txt"
 
