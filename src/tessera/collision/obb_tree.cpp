@@ -298,9 +298,10 @@ inline double nodeBound(const ObbTree::Node& a, const ObbTree::Node& b, const Po
   if (gap >= cutoff) return std::numeric_limits<double>::infinity();
   const double rect =
       rectangleDistanceSquared(a.rect[0], a.rect[1], f.r, f.t, b.rect[0], b.rect[1]);
-  const double scale = length(a.box.center) + length(b.box.center) + length(rel.translation) +
-                       a.rect[0] + a.rect[1] + b.rect[0] + b.rect[1] + a.box.extent.z +
-                       b.box.extent.z;
+  // The sizes and positions, by their L1 norms (≥ the lengths, no square roots).
+  auto l1 = [](const Vec3d& v) { return std::abs(v.x) + std::abs(v.y) + std::abs(v.z); };
+  const double scale = l1(a.box.center) + l1(b.box.center) + l1(rel.translation) + a.rect[0] +
+                       a.rect[1] + b.rect[0] + b.rect[1] + a.box.extent.z + b.box.extent.z;
   return std::max(gap, distanceLowerBound(rect, a.box.extent.z, b.box.extent.z, scale));
 }
 
