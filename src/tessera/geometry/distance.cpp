@@ -1,7 +1,8 @@
 // Distance queries — seed 002 §8 (find queries) and §11 (segment/triangle contact pieces); see
 // distance.h for the contract. Each pair has one core routine below; the public overloads are
 // thin wrappers, and the bigger pairs are built from the smaller ones (segment–triangle from
-// point–triangle and segment–segment, triangle–triangle from segment–triangle).
+// point–triangle and segment–segment, triangle–triangle from segment–triangle, segment–box from
+// point–box and segment–segment).
 //
 // Common frame: every query minimises the squared distance between two affinely parametrised
 // convex sets, F(x, y) = |X(x) − Y(y)|², a convex quadratic over a product of intervals and
@@ -15,6 +16,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "tessera/geometry/intersect_linear.h"
 
 namespace tessera {
 namespace {
@@ -349,6 +352,52 @@ DistanceResult<T> pointBox(const Vec3<T>& p, const ObbT<T>& box) {
   return r;
 }
 
+// Segment–box. F(s, y) = |seg(s) − y|² over [0, 1] × box.
+//   - If the segment meets the box (the slab clip of intersect_linear.h on [0, 1] is not
+//     empty) the distance is 0; the witness is the midpoint of the clipped chord, a point of
+//     both (the box is convex).
+//   - Otherwise take a minimiser (s, y). y is on the boundary. If y lies in the open interior of
+//     a face and s in (0, 1), then seg(s) − y is along the face normal (y minimises over the
+//     face) and orthogonal to the segment (s minimises over the segment): the segment is
+//     parallel to the face, and sliding both points along the segment direction keeps F until
+//     s reaches 0 or 1 or y reaches an edge of the face. So some minimiser has s ∈ {0, 1}
+//     (an endpoint–box query, exact by clamping) or y on one of the 12 edges (a segment–segment
+//     query), and the minimum over those 14 candidates is the distance.
+// A flat box (zero extents) is covered: its faces, edges and corners coincide in pairs, which
+// only repeats candidates.
+template <typename T>
+DistanceResult<T> segmentBox(const SegmentT<T>& seg, const ObbT<T>& box) {
+  DistanceResult<T> best;
+  if (box.isEmpty()) {
+    best.closest[0] = best.closest[1] = seg.p0;
+    best.distance = best.squared = std::numeric_limits<T>::infinity();
+    return best;
+  }
+  if (const auto chord = findIntersection(toLinear(seg), box)) {
+    const T s = (chord->t0 + chord->t1) / T(2);
+    best.param[0] = s;
+    best.closest[0] = best.closest[1] = pointOn(seg.p0, seg.p1, s);
+    return best;
+  }
+  best = pointBox(seg.p0, box);
+  const DistanceResult<T> end = pointBox(seg.p1, box);
+  if (end.squared < best.squared) {
+    best = end;
+    best.param[0] = T(1);
+  }
+  for (int i = 0; i < 3; ++i) {
+    for (int k = 0; k < 8; ++k) {
+      if (k & (1 << i)) continue;
+      DistanceResult<T> c =
+          segmentSegment(seg, SegmentT<T>{box.corner(k), box.corner(k | (1 << i))});
+      if (!(c.squared < best.squared)) continue;
+      c.param[1] = T(0);
+      best = c;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 template <typename T>
@@ -382,6 +431,30 @@ DistanceResult<T> distance(const Vec3<T>& point, const ObbT<T>& box) {
   return pointBox(point, box);
 }
 
+template <typename T>
+DistanceResult<T> distance(const Vec3<T>& point, const AabbT<T>& box) {
+  DistanceResult<T> r;
+  r.closest[0] = r.closest[1] = point;
+  if (box.isEmpty()) {
+    r.distance = r.squared = std::numeric_limits<T>::infinity();
+    return r;
+  }
+  r.closest[1] = min(max(point, box.min), box.max);
+  setDistanceFromWitnesses(r);
+  return r;
+}
+
+template <typename T>
+DistanceResult<T> distance(const SegmentT<T>& s, const ObbT<T>& box) {
+  return segmentBox(s, box);
+}
+
+template <typename T>
+DistanceResult<T> distance(const SegmentT<T>& s, const AabbT<T>& box) {
+  if (box.isEmpty()) return segmentBox(s, ObbT<T>{});
+  return segmentBox(s, ObbT<T>::fromAabb(box));
+}
+
 template DistanceResult<float> distance(const Vec3<float>&, const TriangleT<float>&);
 template DistanceResult<double> distance(const Vec3<double>&, const TriangleT<double>&);
 template DistanceResult<float> distance(const SegmentT<float>&, const SegmentT<float>&);
@@ -392,5 +465,11 @@ template DistanceResult<float> distance(const TriangleT<float>&, const TriangleT
 template DistanceResult<double> distance(const TriangleT<double>&, const TriangleT<double>&);
 template DistanceResult<float> distance(const Vec3<float>&, const ObbT<float>&);
 template DistanceResult<double> distance(const Vec3<double>&, const ObbT<double>&);
+template DistanceResult<float> distance(const Vec3<float>&, const AabbT<float>&);
+template DistanceResult<double> distance(const Vec3<double>&, const AabbT<double>&);
+template DistanceResult<float> distance(const SegmentT<float>&, const ObbT<float>&);
+template DistanceResult<double> distance(const SegmentT<double>&, const ObbT<double>&);
+template DistanceResult<float> distance(const SegmentT<float>&, const AabbT<float>&);
+template DistanceResult<double> distance(const SegmentT<double>&, const AabbT<double>&);
 
 }  // namespace tessera

@@ -1,4 +1,4 @@
-// Distance queries between points, segments, triangles and oriented boxes — the "find" half of
+// Distance queries between points, segments, triangles and boxes — the "find" half of
 // seed 002 §8 (test vs find queries; line–sphere decided by a centre distance) and the
 // segment/triangle building blocks of §11's contact sets (SegSegIntersection,
 // SegTriIntersection, CoplanarTriTriIntersection reduce to the closest-pair queries here when
@@ -15,13 +15,18 @@
 //   - a zero-area triangle is the union of its edges (a segment or a point);
 //   - intersecting segment/triangle and triangle/triangle pairs give distance 0 with
 //     closest[0] == closest[1], a point of the intersection;
-//   - an empty box (a negative extent) is infinitely far: distance = +∞.
+//   - an empty box (a negative extent, or min > max for an AABB) is infinitely far:
+//     distance = +∞;
+//   - a flat box (a zero extent) is its rectangle, segment or point;
+//   - a segment that meets a box gives distance 0 with closest[0] == closest[1], the midpoint of
+//     the part of the segment inside the box.
 // Accuracy: distances are within a small multiple of ε·L (L the size of the configuration),
 // including nearly parallel segments, whose witnesses may slide along the common direction
 // (they are ill-defined there) without changing the distance beyond that bound.
 #pragma once
 
 #include "tessera/core/vec.h"
+#include "tessera/geometry/aabb.h"
 #include "tessera/geometry/obb.h"
 #include "tessera/geometry/ray.h"
 #include "tessera/geometry/triangle.h"
@@ -64,5 +69,18 @@ DistanceResult<T> distance(const TriangleT<T>& a, const TriangleT<T>& b);
 // O(1). Closest point of the solid box (closest[0] = point; 0 inside the box).
 template <typename T>
 DistanceResult<T> distance(const Vec3<T>& point, const ObbT<T>& box);
+
+// O(1). Closest point of the solid axis-aligned box: the point clamped into [min, max].
+template <typename T>
+DistanceResult<T> distance(const Vec3<T>& point, const AabbT<T>& box);
+
+// O(1): a slab clip, else 2 endpoint–box and 12 segment–edge queries. param[0] = s on the
+// segment; closest[1] in the solid box.
+template <typename T>
+DistanceResult<T> distance(const SegmentT<T>& s, const ObbT<T>& box);
+
+// The segment–OBB query on ObbT::fromAabb(box).
+template <typename T>
+DistanceResult<T> distance(const SegmentT<T>& s, const AabbT<T>& box);
 
 }  // namespace tessera

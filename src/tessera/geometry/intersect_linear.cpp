@@ -233,6 +233,101 @@ std::pair<Vec3<T>, T> nearestFace(const Vec3<T>& p, const Vec3<T>& lo, const Vec
   return {n, best};
 }
 
+// ---- least overlap (penetration depth by separating axes) ---------------------------------------
+// For convex A and B that intersect, the penetration depth min{|v| : A and B + v have disjoint
+// interiors} is the distance from the origin to the boundary of the Minkowski difference
+// M = A − B, i.e. min over unit u of its support h_M(u) = max_A u·x − min_B u·x (the overlap of
+// the projections when B moves along +u). Every u gives an upper bound, and the minimum is
+// attained at a face normal of M; trying ±u for each candidate covers both orientations.
+template <typename T>
+struct LeastOverlap {
+  Vec3<T> normal{0, 0, 1};
+  T depth = kInf<T>;
+  int count = 0;
+  // u unit; [aLo, aHi] and [bLo, bHi] the projections of A and B on it. Earlier axes and +u
+  // win ties.
+  void consider(const Vec3<T>& u, T aLo, T aHi, T bLo, T bHi) {
+    ++count;
+    const T up = aHi - bLo, down = bHi - aLo;
+    if (up < depth) depth = up, normal = u;
+    if (down < depth) depth = down, normal = -u;
+  }
+};
+
+// Squared sine of the angle between two factors below which their cross product is no axis:
+// sinθ ≤ 16ε, the face of M it stands for is that thin, so skipping it changes the depth by at
+// most 16ε times the factors' length.
+template <typename T>
+constexpr T kThinFace2 =
+    T(256) * std::numeric_limits<T>::epsilon() * std::numeric_limits<T>::epsilon();
+
+template <typename T>
+bool unitCross(const Vec3<T>& a, const Vec3<T>& b, Vec3<T>& u) {
+  const Vec3<T> c = cross(a, b);
+  const T cc = dot(c, c);
+  if (!(cc > kThinFace2<T> * dot(a, a) * dot(b, b))) return false;
+  u = c / std::sqrt(cc);
+  return true;
+}
+
+// A unit vector orthogonal to v ≠ 0: v × (the coordinate axis v is least aligned with).
+template <typename T>
+Vec3<T> anyPerpendicular(const Vec3<T>& v) {
+  const T ax = std::abs(v.x), ay = std::abs(v.y), az = std::abs(v.z);
+  Vec3<T> e{};
+  e[ax <= ay ? (ax <= az ? 0 : 2) : (ay <= az ? 1 : 2)] = T(1);
+  return normalize(cross(v, e));
+}
+
+// Contact of a capsule with a convex solid B given distance(segment, B) = d (≤ radius) and B's
+// projection interval `project(u)` = {min, max} of u·y over B. The candidates are the face
+// normals of segment − B (see the header) and, when d > 0, the witness direction w from the
+// segment's closest point to B's: its overlap is radius − d, the exact depth, but w is
+// ill-conditioned when d is small, so a face normal within rounding (8ε of the coordinates) of
+// it wins — the contact is then on that face and its normal is exact. `longest` gives the
+// fallback axis when no candidate is left.
+template <typename T, typename Project, typename Closest>
+Contact<T> capsuleContact(const CapsuleT<T>& c, const DistanceResult<T>& d, const Vec3<T>* axes,
+                          int axisCount, const Vec3<T>& longest, Project project, Closest closest) {
+  const Vec3<T>&p0 = c.segment.p0, &p1 = c.segment.p1;
+  LeastOverlap<T> best;
+  auto range = [&](const Vec3<T>& u) {
+    const T s0 = dot(u, p0), s1 = dot(u, p1);
+    return std::pair<T, T>{std::min(s0, s1) - c.radius, std::max(s0, s1) + c.radius};
+  };
+  auto consider = [&](const Vec3<T>& u) {
+    const auto [alo, ahi] = range(u);
+    const auto [blo, bhi] = project(u);
+    best.consider(u, alo, ahi, blo, bhi);
+  };
+  for (int i = 0; i < axisCount; ++i) consider(axes[i]);
+  Vec3<T> x = d.closest[0];
+  if (d.distance > 0) {
+    // One alternating-projection step (segment point nearest B's witness, then B's point nearest
+    // that): in a flat minimum the distance query's witnesses are exact in distance but not in
+    // position, and re-projecting makes the pair, and so its direction, consistent with both.
+    Vec3<T> xa = d.closest[0], ya = d.closest[1];
+    T dist = d.distance;
+    const Vec3<T> xs = closestOnSegment(p0, p1, ya), ys = closest(xs);
+    const T ls = length(ys - xs);
+    if (ls > 0 && ls <= dist * (1 + 16 * std::numeric_limits<T>::epsilon()))
+      xa = xs, ya = ys, dist = ls;  // as close, to rounding (a pair of points of both)
+    const Vec3<T> w = (ya - xa) / dist;
+    const T overlap = range(w).second - project(w).first;
+    auto mag = [](const Vec3<T>& v) { return std::abs(v.x) + std::abs(v.y) + std::abs(v.z); };
+    const T margin =
+        T(8) * std::numeric_limits<T>::epsilon() * (c.radius + mag(p0) + mag(p1) + mag(ya));
+    if (best.count == 0 || overlap < best.depth - margin) best.depth = overlap, best.normal = w;
+    ++best.count;
+    x = (xa + ya) * T(0.5);
+  }
+  if (best.count == 0)
+    consider(lengthSquared(longest) > 0 ? anyPerpendicular(longest) : Vec3<T>{0, 0, 1});
+  const Vec3<T>& n = best.normal;
+  const T top = range(n).second, bottom = project(n).first;
+  return {x + n * ((top + bottom) / 2 - dot(n, x)), n, std::max(best.depth, T(0))};
+}
+
 }  // namespace
 
 // ---- linear components
@@ -531,6 +626,24 @@ bool testIntersection(const AabbT<T>& a, const AabbT<T>& b) {
 }
 
 template <typename T>
+std::optional<Contact<T>> findIntersection(const AabbT<T>& a, const AabbT<T>& b) {
+  if (!testIntersection(a, b)) return std::nullopt;
+  int axis = 0;
+  bool up = true;
+  T depth = kInf<T>;
+  for (int k = 0; k < 3; ++k) {
+    const T u = a.max[k] - b.min[k], d = b.max[k] - a.min[k];
+    if (u < depth) depth = u, axis = k, up = true;
+    if (d < depth) depth = d, axis = k, up = false;
+  }
+  Vec3<T> point = (tessera::max(a.min, b.min) + tessera::min(a.max, b.max)) * T(0.5);
+  point[axis] = up ? (a.max[axis] + b.min[axis]) / 2 : (b.max[axis] + a.min[axis]) / 2;
+  Vec3<T> n{};
+  n[axis] = up ? T(1) : T(-1);
+  return Contact<T>{point, n, depth};
+}
+
+template <typename T>
 bool testIntersection(const CapsuleT<T>& a, const CapsuleT<T>& b) {
   return findIntersection(a, b).has_value();
 }
@@ -553,6 +666,69 @@ std::optional<Contact<T>> findIntersection(const CapsuleT<T>& a, const SphereT<T
   if (!(a.radius >= 0 && b.radius >= 0)) return std::nullopt;
   return ballContact(closestOnSegment(a.segment.p0, a.segment.p1, b.center), a.radius, b.center,
                      b.radius);
+}
+
+// Capsule–box and capsule–triangle: the distance of the segment decides, the contact is
+// capsuleContact's (see the header for the axes).
+template <typename T>
+bool testIntersection(const CapsuleT<T>& c, const ObbT<T>& b) {
+  return c.radius >= 0 && distance(c.segment, b).squared <= c.radius * c.radius;
+}
+template <typename T>
+std::optional<Contact<T>> findIntersection(const CapsuleT<T>& c, const ObbT<T>& b) {
+  if (!(c.radius >= 0)) return std::nullopt;
+  const DistanceResult<T> d = distance(c.segment, b);
+  if (!(d.squared <= c.radius * c.radius)) return std::nullopt;
+  const Vec3<T> dir = c.segment.p1 - c.segment.p0;
+  Vec3<T> axes[6];
+  int n = 0;
+  for (int i = 0; i < 3; ++i) axes[n++] = b.axis[i];
+  for (int i = 0; i < 3; ++i)
+    if (unitCross(dir, b.axis[i], axes[n])) ++n;
+  return capsuleContact(
+      c, d, axes, n, dir,
+      [&](const Vec3<T>& u) {
+        const T m = dot(u, b.center), rho = b.projectedRadius(u);
+        return std::pair<T, T>{m - rho, m + rho};
+      },
+      [&](const Vec3<T>& p) { return distance(p, b).closest[1]; });
+}
+
+template <typename T>
+bool testIntersection(const CapsuleT<T>& c, const AabbT<T>& b) {
+  return testIntersection(c, ObbT<T>::fromAabb(b));
+}
+template <typename T>
+std::optional<Contact<T>> findIntersection(const CapsuleT<T>& c, const AabbT<T>& b) {
+  return findIntersection(c, ObbT<T>::fromAabb(b));
+}
+
+template <typename T>
+bool testIntersection(const CapsuleT<T>& c, const TriangleT<T>& t) {
+  return c.radius >= 0 && distance(c.segment, t).squared <= c.radius * c.radius;
+}
+template <typename T>
+std::optional<Contact<T>> findIntersection(const CapsuleT<T>& c, const TriangleT<T>& t) {
+  if (!(c.radius >= 0)) return std::nullopt;
+  const DistanceResult<T> d = distance(c.segment, t);
+  if (!(d.squared <= c.radius * c.radius)) return std::nullopt;
+  const Vec3<T> dir = c.segment.p1 - c.segment.p0;
+  const Vec3<T> e[3] = {t.v[1] - t.v[0], t.v[2] - t.v[1], t.v[0] - t.v[2]};
+  Vec3<T> axes[4];
+  int n = 0;
+  if (unitCross(e[0], t.v[2] - t.v[0], axes[n])) ++n;
+  Vec3<T> longest = dir;
+  for (int i = 0; i < 3; ++i) {
+    if (unitCross(dir, e[i], axes[n])) ++n;
+    if (lengthSquared(e[i]) > lengthSquared(longest)) longest = e[i];
+  }
+  return capsuleContact(
+      c, d, axes, n, longest,
+      [&](const Vec3<T>& u) {
+        const T s0 = dot(u, t.v[0]), s1 = dot(u, t.v[1]), s2 = dot(u, t.v[2]);
+        return std::pair<T, T>{std::min({s0, s1, s2}), std::max({s0, s1, s2})};
+      },
+      [&](const Vec3<T>& p) { return closestPoint(t, p); });
 }
 
 #define TESSERA_INTERSECT_INSTANTIATE(T)                                                           \
@@ -586,6 +762,13 @@ std::optional<Contact<T>> findIntersection(const CapsuleT<T>& a, const SphereT<T
   template bool testIntersection(const SphereT<T>&, const TriangleT<T>&);                          \
   template std::optional<Contact<T>> findIntersection(const SphereT<T>&, const TriangleT<T>&);     \
   template bool testIntersection(const AabbT<T>&, const AabbT<T>&);                                \
+  template std::optional<Contact<T>> findIntersection(const AabbT<T>&, const AabbT<T>&);           \
+  template bool testIntersection(const CapsuleT<T>&, const ObbT<T>&);                              \
+  template std::optional<Contact<T>> findIntersection(const CapsuleT<T>&, const ObbT<T>&);         \
+  template bool testIntersection(const CapsuleT<T>&, const AabbT<T>&);                             \
+  template std::optional<Contact<T>> findIntersection(const CapsuleT<T>&, const AabbT<T>&);        \
+  template bool testIntersection(const CapsuleT<T>&, const TriangleT<T>&);                         \
+  template std::optional<Contact<T>> findIntersection(const CapsuleT<T>&, const TriangleT<T>&);    \
   template bool testIntersection(const CapsuleT<T>&, const CapsuleT<T>&);                          \
   template std::optional<Contact<T>> findIntersection(const CapsuleT<T>&, const CapsuleT<T>&);     \
   template bool testIntersection(const CapsuleT<T>&, const SphereT<T>&);                           \

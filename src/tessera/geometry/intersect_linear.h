@@ -42,6 +42,7 @@
 #include "tessera/core/vec.h"
 #include "tessera/geometry/aabb.h"
 #include "tessera/geometry/capsule.h"
+#include "tessera/geometry/contact.h"
 #include "tessera/geometry/convex_polyhedron.h"
 #include "tessera/geometry/frustum.h"
 #include "tessera/geometry/obb.h"
@@ -89,15 +90,7 @@ struct TriangleHit {
   T u, v;
 };
 
-// Contact of two overlapping solids A and B: `normal` is the unit direction from A towards B
-// (moving B by normal·depth separates them), `depth` ≥ 0 the penetration, `point` the midpoint
-// of the deepest points of A into B and of B into A.
-template <typename T>
-struct Contact {
-  Vec3<T> point;
-  Vec3<T> normal;
-  T depth;
-};
+// Contact<T> of the solid pairs below: see contact.h.
 
 // ---- Linear component vs object: core routines on the interval form ----------------------------
 
@@ -212,6 +205,14 @@ std::optional<Contact<T>> findIntersection(const SphereT<T>& s, const TriangleT<
 
 template <typename T>
 bool testIntersection(const AabbT<T>& a, const AabbT<T>& b);
+// Contact: the axis of least overlap, min over k of a.max_k − b.min_k (normal +e_k) and
+// b.max_k − a.min_k (normal −e_k); ties go to the lower axis, then to +e_k. The three axes are
+// all the face normals of the Minkowski difference of two boxes, so the depth is the exact
+// penetration depth. Point: the centre of the intersection box, its coordinate along the
+// normal set to the mid-plane (for +e_k halfway between a.max_k and b.min_k). Decided by the
+// test, so test == find.has_value().
+template <typename T>
+std::optional<Contact<T>> findIntersection(const AabbT<T>& a, const AabbT<T>& b);
 
 template <typename T>
 bool testIntersection(const CapsuleT<T>& a, const CapsuleT<T>& b);
@@ -222,6 +223,44 @@ template <typename T>
 bool testIntersection(const CapsuleT<T>& a, const SphereT<T>& b);
 template <typename T>
 std::optional<Contact<T>> findIntersection(const CapsuleT<T>& a, const SphereT<T>& b);
+
+// Capsule against a box or a triangle B. Test: distance(segment, B) ≤ radius (distance.h); the
+// find evaluates the same distance first, so test == find.has_value(). Find: the least overlap
+// of the projections of capsule and B (the overlap along u being max_capsule u·x − min_B u·x)
+// over the candidates
+//   - the face normals of the polytope segment − B (the Minkowski difference without the
+//     radius): for a box its 3 axes and direction × axis_i, for a triangle its normal and
+//     direction × edge_i; cross products shorter than 16ε times the product of their factors'
+//     lengths are skipped (the faces they stand for are that thin);
+//   - when the segment misses B (distance d > 0), the direction from the segment's closest point
+//     to B's, whose overlap is radius − d; a face normal within rounding of that overlap is
+//     preferred (the contact is on that face, and the witness direction is ill-conditioned for
+//     small d);
+//   - with no candidate at all (a point, or a segment, against a point or collinear triangle)
+//     a perpendicular of the longest of direction and edges, or +z when all are zero.
+// Ties go to the earlier face axis (box axes, triangle normal first), then to +axis. The point
+// is the midpoint of the two closest points (d > 0) or the midpoint of the part of the segment
+// in B (distance.h's witness), moved along the normal onto the mid-plane of contact.h.
+// This is the exact penetration depth: the Minkowski difference of capsule and B is that
+// polytope grown by the radius, so the depth is radius − d when the segment misses B and
+// radius + (distance from the origin to the polytope's nearest face) when it meets it; the two
+// agree at d = 0. A zero-length segment reproduces the sphere–box and sphere–triangle contacts;
+// a flat box and a zero-area triangle are handled as the sets they are.
+template <typename T>
+bool testIntersection(const CapsuleT<T>& c, const ObbT<T>& b);
+template <typename T>
+std::optional<Contact<T>> findIntersection(const CapsuleT<T>& c, const ObbT<T>& b);
+
+// The capsule–OBB queries on ObbT::fromAabb(b).
+template <typename T>
+bool testIntersection(const CapsuleT<T>& c, const AabbT<T>& b);
+template <typename T>
+std::optional<Contact<T>> findIntersection(const CapsuleT<T>& c, const AabbT<T>& b);
+
+template <typename T>
+bool testIntersection(const CapsuleT<T>& c, const TriangleT<T>& t);
+template <typename T>
+std::optional<Contact<T>> findIntersection(const CapsuleT<T>& c, const TriangleT<T>& t);
 
 // Closest point of a triangle to p: distance(p, t).closest[1] (geometry/distance.h), here for
 // the sphere–triangle queries; a degenerate triangle is treated as its edges.

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "tessera/core/assert.h"
+#include "tessera/geometry/distance.h"
 
 namespace tessera {
 namespace {
@@ -196,6 +197,72 @@ bool testIntersection(const ObbT<T>& a, const ObbT<T>& b) {
   return true;
 }
 
+// Box coordinates of the support feature of `box` along d (the points maximising d·x): a
+// vertex, or an edge or face where an axis is within kEps of orthogonal to d; free coordinates
+// are set nearest to `towards` (box coordinates of a point) so that the point is as central to
+// the contact as the feature allows.
+template <typename T>
+Vec3<T> supportFeaturePoint(const ObbT<T>& box, const Vec3<T>& d, const Vec3<T>& towards) {
+  constexpr T kEps = T(64) * std::numeric_limits<T>::epsilon();
+  Vec3<T> q;
+  for (int k = 0; k < 3; ++k) {
+    const T s = dot(box.axis[k], d);
+    q[k] = std::abs(s) <= kEps ? std::clamp(towards[k], -box.extent[k], box.extent[k])
+                               : (s > 0 ? box.extent[k] : -box.extent[k]);
+  }
+  return q;
+}
+
+template <typename T>
+std::optional<Contact<T>> findIntersection(const ObbT<T>& a, const ObbT<T>& b) {
+  if (!testIntersection(a, b)) return std::nullopt;
+  constexpr T kThin2 =
+      T(256) * std::numeric_limits<T>::epsilon() * std::numeric_limits<T>::epsilon();
+  const Vec3<T> delta = b.center - a.center;
+  T depth = std::numeric_limits<T>::infinity();
+  Vec3<T> n{0, 0, 1};
+  int kind = 0, ia = 0, jb = 0;
+  // An edge–edge axis must beat the faces by more than rounding: A_i × B_j of (nearly) parallel
+  // frames is (nearly) a face axis, and its support edges would give a worse point.
+  const T margin = T(8) * std::numeric_limits<T>::epsilon() *
+                   (a.extent[0] + a.extent[1] + a.extent[2] + b.extent[0] + b.extent[1] +
+                    b.extent[2] + std::abs(delta[0]) + std::abs(delta[1]) + std::abs(delta[2]));
+  auto consider = [&](const Vec3<T>& u, int k, int i, int j) {
+    const T s = dot(delta, u);
+    const T overlap = a.projectedRadius(u) + b.projectedRadius(u) - std::abs(s);
+    if (!(overlap < (k == 2 && kind != 2 ? depth - margin : depth))) return;
+    depth = overlap;
+    n = s >= 0 ? u : -u;
+    kind = k, ia = i, jb = j;
+  };
+  for (int i = 0; i < 3; ++i) consider(a.axis[i], 0, i, 0);
+  for (int j = 0; j < 3; ++j) consider(b.axis[j], 1, 0, j);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      const Vec3<T> c = cross(a.axis[i], b.axis[j]);
+      const T cc = dot(c, c);
+      if (cc > kThin2) consider(c / std::sqrt(cc), 2, i, j);
+    }
+  }
+  Vec3<T> x;
+  if (kind == 0) {
+    x = b.toWorld(supportFeaturePoint(b, -n, b.toLocal(a.center)));
+  } else if (kind == 1) {
+    x = a.toWorld(supportFeaturePoint(a, n, a.toLocal(b.center)));
+  } else {
+    Vec3<T> qa = supportFeaturePoint(a, n, Vec3<T>{}), qb = supportFeaturePoint(b, -n, Vec3<T>{});
+    Vec3<T> qa1 = qa, qb1 = qb;
+    qa[ia] = -a.extent[ia], qa1[ia] = a.extent[ia];
+    qb[jb] = -b.extent[jb], qb1[jb] = b.extent[jb];
+    const DistanceResult<T> d = distance(SegmentT<T>{a.toWorld(qa), a.toWorld(qa1)},
+                                         SegmentT<T>{b.toWorld(qb), b.toWorld(qb1)});
+    x = (d.closest[0] + d.closest[1]) * T(0.5);
+  }
+  const T top = dot(n, a.center) + a.projectedRadius(n);
+  const T bottom = dot(n, b.center) - b.projectedRadius(n);
+  return Contact<T>{x + n * ((top + bottom) / 2 - dot(n, x)), n, std::max(depth, T(0))};
+}
+
 // ---- Triangle–triangle ----
 
 template <typename T>
@@ -349,6 +416,7 @@ bool testIntersection(const ConvexPolyhedronT<T>& a, const ConvexPolyhedronT<T>&
 
 #define TESSERA_SAT_INSTANTIATE(T)                                                               \
   template bool testIntersection(const ObbT<T>&, const ObbT<T>&);                                \
+  template std::optional<Contact<T>> findIntersection(const ObbT<T>&, const ObbT<T>&);           \
   template bool testIntersection(const TriangleT<T>&, const TriangleT<T>&);                      \
   template std::optional<SegmentT<T>> findIntersection(const TriangleT<T>&, const TriangleT<T>&, \
                                                        bool*);                                   \

@@ -28,6 +28,7 @@
 #include <span>
 
 #include "tessera/core/vec.h"
+#include "tessera/geometry/contact.h"
 #include "tessera/geometry/convex_polyhedron.h"
 #include "tessera/geometry/obb.h"
 #include "tessera/geometry/ray.h"
@@ -72,6 +73,25 @@ bool testIntersectionLog(std::span<const Vec2d> a, std::span<const Vec2d> b);
 // than that may be reported intersecting. Empty boxes (a negative extent) intersect nothing.
 template <typename T>
 bool testIntersection(const ObbT<T>& a, const ObbT<T>& b);
+
+// OBB–OBB contact (contact.h), decided by the test above, so test == find.has_value(). Each
+// of the 15 axes is projected as an actual unit vector u (the 9 cross products normalised, those
+// with |A_i × B_j| ≤ 16ε skipped — parallel edges, whose face of the Minkowski difference is
+// that thin): overlap(u) = r_A(u) + r_B(u) − |u·(c_B − c_A)|. The normal is the u of least
+// overlap, signed towards B (+u when u·(c_B − c_A) = 0), the depth that overlap clamped at 0
+// (boxes the test's ε lets touch may have all overlaps slightly negative). The 15 axes hold
+// every face normal of the Minkowski difference of two boxes, so this is the exact penetration
+// depth. Ties go to the earlier axis: A's, then B's, then A_i × B_j in row order; an edge axis
+// must be smaller than the best face axis by 8ε·(Σ extents + |c_B − c_A|₁), since for (nearly)
+// parallel frames A_i × B_j is a face axis up to rounding.
+// Point, on the mid-plane of contact.h, through the deepest feature:
+//   - normal ±A_i: B's support feature along −normal (a vertex; an edge or face where B's axes
+//     are within 64ε of orthogonal to the normal), at its point nearest A's centre;
+//   - normal ±B_j: likewise A's support feature along +normal, nearest B's centre;
+//   - normal ∥ A_i × B_j: the midpoint of the closest points of A's support edge (∥ A_i) and
+//     B's (∥ B_j).
+template <typename T>
+std::optional<Contact<T>> findIntersection(const ObbT<T>& a, const ObbT<T>& b);
 
 // Triangle–triangle. Axes: both normals, the 9 edge crosses e_i × f_j, and the 6 in-plane edge
 // normals n × e_i, n × f_j (n the normal of larger magnitude). The first 11 are complete for
