@@ -99,36 +99,42 @@ DistanceResult<T> segmentSegment(const SegmentT<T>& sa, const SegmentT<T>& sb) {
   const Vec3<T> n = cross(d1, d2);
   const T nn = dot(n, n);
 
+  // Candidates compare by their squared distance; the square root is taken once.
   DistanceResult<T> best;
   auto take = [&](T s, T t, bool first) {
-    DistanceResult<T> c;
-    c.param[0] = s;
-    c.param[1] = t;
-    c.closest[0] = pointOn(sa.p0, sa.p1, s);
-    c.closest[1] = pointOn(sb.p0, sb.p1, t);
-    setDistanceFromWitnesses(c);
-    if (first || c.squared < best.squared) best = c;
+    const Vec3<T> x = pointOn(sa.p0, sa.p1, s), y = pointOn(sb.p0, sb.p1, t);
+    const T squared = lengthSquared(x - y);
+    if (!first && !(squared < best.squared)) return;
+    best.param[0] = s;
+    best.param[1] = t;
+    best.closest[0] = x;
+    best.closest[1] = y;
+    best.squared = squared;
+  };
+  auto done = [&] {
+    best.distance = std::sqrt(best.squared);
+    return best;
   };
 
   if (nn <= kParallelSin2<T> * a * e) {
     const T t = closestParam(sa.p0, sb.p0, sb.p1);
     const T s = closestParam(pointOn(sb.p0, sb.p1, t), sa.p0, sa.p1);
     take(s, t, true);
-    return best;
+    return done();
   }
   const T s = dot(n, cross(d2, r)) / nn;
   if (s >= T(0) && s <= T(1)) {
     const T t = dot(pointOn(sa.p0, sa.p1, s) - sb.p0, d2) / e;
     if (t >= T(0) && t <= T(1)) {
       take(s, t, true);
-      return best;
+      return done();
     }
   }
   take(T(0), closestParam(sa.p0, sb.p0, sb.p1), true);
   take(T(1), closestParam(sa.p1, sb.p0, sb.p1), false);
   take(closestParam(sb.p0, sa.p0, sa.p1), T(0), false);
   take(closestParam(sb.p1, sa.p0, sa.p1), T(1), false);
-  return best;
+  return done();
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -284,52 +290,100 @@ DistanceResult<T> segmentTriangle(const SegmentT<T>& seg, const TriangleT<T>& tr
   return best;
 }
 
-// Triangle–triangle: the minimum of the six edge–triangle distances (edges of a against b,
-// edges of b against a).
-//   - Disjoint: take a closest pair (x, y). If x is on an edge of a or y on an edge of b the
-//     corresponding edge–triangle query finds the distance. Otherwise both are interior face
-//     points, so x − y is normal to both faces: the planes are parallel, and translating x and y
-//     by the same vector in the plane keeps |x − y| until one of them reaches its triangle's
-//     boundary — giving a closest pair with a point on an edge.
-//   - Intersecting: A ∩ B is a non-empty compact convex set; its extreme points lie on the
-//     relative boundary of A or of B (an interior point of both faces is interior to the
-//     intersection within the common plane or the intersection line), i.e. on an edge of one
-//     triangle that also lies in the other. That edge–triangle query returns 0 (by the crossing
-//     test, or by an endpoint/edge candidate when the contact is in the plane). This covers
-//     piercing, touching and coplanar overlapping triangles, including one inside the other.
-//   - Degenerate triangles are the union of their edges, which the six queries already cover.
+// Triangle–triangle. A closest pair of two disjoint triangles has a point on an edge of one of
+// them: if both were interior face points, x − y would be normal to both faces, the planes
+// parallel, and sliding x and y together keeps |x − y| until one reaches an edge. The distance
+// from an edge to the other triangle is, by the segment–triangle argument above, that of an
+// end point to the triangle or of the edge to one of its edges, unless the edge crosses the
+// face; and an end point's distance is that of its projection when it falls inside the face,
+// else that to an edge. So the distance is the least of
+//   - 0, when an edge of one crosses the face of the other (tried first) (their intersection, if
+//   any, has an
+//     extreme point on an edge of one lying in the other: a crossing, or a touch that a vertex
+//     or edge candidate below finds at distance 0 — this covers coplanar overlaps too);
+//   - the 9 edge–edge distances;
+//   - the 6 vertex–face distances, for vertices projecting inside the other face.
+// Candidates compare by squared distance; the square root is taken once. Slivers (and
+// zero-area triangles, which have no face) are handled as in segment–triangle: a sliver's
+// face only gives candidates, never a final 0 on its own.
 template <typename T>
 DistanceResult<T> triangleTriangle(const TriangleT<T>& ta, const TriangleT<T>& tb) {
+  const TriangleT<T>* tri[2] = {&ta, &tb};
+  const TriangleFrame<T> frame[2] = {frameOf(ta), frameOf(tb)};
   DistanceResult<T> best;
-  bool have = false;
+  best.squared = std::numeric_limits<T>::infinity();
+  // A candidate pair: x on tri[side] with barycentrics bx, y on the other with by.
+  auto take = [&](int side, const Vec3<T>& x, const Vec3<T>& bx, const Vec3<T>& y,
+                  const Vec3<T>& by) {
+    const T squared = lengthSquared(x - y);
+    if (!(squared < best.squared)) return;
+    best.squared = squared;
+    best.closest[side] = x;
+    best.closest[1 - side] = y;
+    (side == 0 ? best.baryFirst : best.bary) = bx;
+    (side == 0 ? best.bary : best.baryFirst) = by;
+  };
+  auto edgeBary = [](int i, int j, T s) {
+    Vec3<T> b{};
+    b[i] = T(1) - s;
+    b[j] = s;
+    return b;
+  };
   for (int side = 0; side < 2; ++side) {
-    const TriangleT<T>& edges = side == 0 ? ta : tb;
-    const TriangleT<T>& other = side == 0 ? tb : ta;
+    const TriangleT<T>& x = *tri[side];
+    const TriangleT<T>& y = *tri[1 - side];
+    const TriangleFrame<T>& fy = frame[1 - side];
+    if (!fy.hasFace) continue;
+    T h[3];
+    for (int k = 0; k < 3; ++k) h[k] = dot(x.v[k] - y.v[0], fy.n);
+    // Edges of x crossing y's face.
     for (int i = 0; i < 3; ++i) {
       const int j = (i + 1) % 3;
-      const DistanceResult<T> st = segmentTriangle(SegmentT<T>{edges.v[i], edges.v[j]}, other);
-      if (have && !(st.squared < best.squared)) continue;
-      have = true;
-      Vec3<T> edgeBary{};
-      edgeBary[i] = T(1) - st.param[0];
-      edgeBary[j] = st.param[0];
-      best = DistanceResult<T>{};
-      best.distance = st.distance;
-      best.squared = st.squared;
-      if (side == 0) {
-        best.closest[0] = st.closest[0];
-        best.closest[1] = st.closest[1];
-        best.baryFirst = edgeBary;
-        best.bary = st.bary;
-      } else {
-        best.closest[0] = st.closest[1];
-        best.closest[1] = st.closest[0];
-        best.baryFirst = st.bary;
-        best.bary = edgeBary;
+      if (!((h[i] > T(0) && h[j] < T(0)) || (h[i] < T(0) && h[j] > T(0)))) continue;
+      const T s = clamp01(h[i] / (h[i] - h[j]));
+      const Vec3<T> p = pointOn(x.v[i], x.v[j], s);
+      const Vec3<T> b = planeBarycentrics(y, fy, p);
+      if (!inside(b)) continue;
+      if (!fy.sliver) {
+        best.squared = T(0);
+        best.closest[0] = best.closest[1] = p;
+        (side == 0 ? best.baryFirst : best.bary) = edgeBary(i, j, s);
+        (side == 0 ? best.bary : best.baryFirst) = b;
+        best.distance = T(0);
+        return best;
       }
-      if (best.squared == T(0)) return best;
+      take(side, p, edgeBary(i, j, s), y.at(b.y, b.z), b);
     }
   }
+  // Edge pairs.
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3;
+    const SegmentT<T> ea{ta.v[i], ta.v[i1]};
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3;
+      const DistanceResult<T> ss = segmentSegment(ea, SegmentT<T>{tb.v[j], tb.v[j1]});
+      if (!(ss.squared < best.squared)) continue;
+      take(0, ss.closest[0], edgeBary(i, i1, ss.param[0]), ss.closest[1],
+           edgeBary(j, j1, ss.param[1]));
+    }
+  }
+  // Vertices projecting inside the other face (after the edge pairs: among equally close pairs
+  // an edge pair is kept).
+  for (int side = 0; side < 2; ++side) {
+    const TriangleT<T>& x = *tri[side];
+    const TriangleT<T>& y = *tri[1 - side];
+    const TriangleFrame<T>& fy = frame[1 - side];
+    if (!fy.hasFace) continue;
+    // Vertices of x projecting inside y's face.
+    for (int k = 0; k < 3; ++k) {
+      const Vec3<T> b = planeBarycentrics(y, fy, x.v[k]);
+      if (!inside(b)) continue;
+      Vec3<T> bx{};
+      bx[k] = T(1);
+      take(side, x.v[k], bx, y.at(b.y, b.z), b);
+    }
+  }
+  best.distance = std::sqrt(best.squared);
   return best;
 }
 
