@@ -35,8 +35,9 @@ constexpr T kParallelSin2 =
 // Squared distance between the segments p + s·d1 and q + t·d2, s, t ∈ [0, 1]. The critical
 // point's s comes from the cross-product form s = n·(d2 × r) / |n|² (n = d1 × d2, r = p − q),
 // accurate to ~ε/sinθ where a·e − b² would give ~ε/sin²θ; t is then the best t for that s,
-// and a clamped t gets the best s for its end. Parallel (and zero-length) edges start from
-// s = 0, which for parallel lines reaches a minimiser by the same two clamped steps.
+// and a clamped t gets the best s for its end. Parallel edges start from s = 0, which for
+// parallel lines reaches a minimiser by the same two clamped steps; a zero-length second edge
+// is a point and gets the best s directly.
 template <typename T>
 inline T segmentDistanceSquared(const Vec3<T>& p, const Vec3<T>& d1, const Vec3<T>& q,
                                 const Vec3<T>& d2) {
@@ -44,9 +45,13 @@ inline T segmentDistanceSquared(const Vec3<T>& p, const Vec3<T>& d1, const Vec3<
   const T a = dot(d1, d1), e = dot(d2, d2), b = dot(d1, d2), c = dot(d1, r), f = dot(d2, r);
   const Vec3<T> n = cross(d1, d2);
   const T nn = dot(n, n);
+  if (!(e > T(0))) {  // the second is a point: the best s for it
+    const T s = a > T(0) ? clamp01(-c / a) : T(0);
+    return lengthSquared(r + d1 * s);
+  }
   T s = T(0);
   if (nn > kParallelSin2<T> * a * e) s = clamp01(dot(n, cross(d2, r)) / nn);
-  T t = e > T(0) ? (b * s + f) / e : T(0);
+  T t = (b * s + f) / e;
   if (t < T(0)) {
     t = T(0);
     s = a > T(0) ? clamp01(-c / a) : T(0);
@@ -79,11 +84,11 @@ inline Vec3<T> corner(int k, T l0, T l1) {
   return {(k == 1 || k == 2) ? l0 : -l0, k >= 2 ? l1 : -l1, T(0)};
 }
 
-// Which edges of a rectangle [−l0, l0] × [−l1, l1] (edge k from corner k to corner k + 1) can
-// hold its point of a closest pair with the convex hull of `other` (four points in its frame):
-// a bit mask, or the one corner when the hull lies beyond two edge lines (corner ≥ 0).
+// Which edge of a rectangle [−l0, l0] × [−l1, l1] (edge k from corner k to corner k + 1) holds
+// its point of a closest pair with the convex hull of `other` (four points in its frame): that
+// edge when the hull lies beyond its line, the corner when beyond two lines, else any (−1).
 struct ClosestEdges {
-  int mask = 0xF;
+  int edge = -1;
   int corner = -1;
 };
 template <typename T>
@@ -98,9 +103,9 @@ inline ClosestEdges closestEdges(const Vec3<T> other[4], T l0, T l1) {
   if (sx != 0 && sy != 0) {
     e.corner = sy < 0 ? (sx < 0 ? 0 : 1) : (sx > 0 ? 2 : 3);
   } else if (sx != 0) {
-    e.mask = sx > 0 ? 1 << 1 : 1 << 3;
+    e.edge = sx > 0 ? 1 : 3;
   } else if (sy != 0) {
-    e.mask = sy > 0 ? 1 << 2 : 1 << 0;
+    e.edge = sy > 0 ? 2 : 0;
   }
   return e;
 }
@@ -139,14 +144,51 @@ Rssd fitRss(const Obbd& box, std::span<const Vec3d> points) {
 template <typename T>
 T rectangleDistanceSquared(T a0, T a1, const Mat3<T>& r, const Vec3<T>& c, T b0, T b1) {
   // Corners of b in a's frame (q) and corners of a in b's frame (p), both counter-clockwise.
+  // Edge k of a runs from its corner k to corner k + 1; likewise for b. When all of b lies
+  // beyond the line of one of a's edges (all its corners at x ≥ a0, say), a's point of a
+  // closest pair is on that edge, since moving any other point of a towards the line brings it
+  // closer to every point of b; beyond two lines, it is their corner. The same holds for b.
+  // The cheapest case that applies is taken; the general one is the least of all candidates.
   const Vec3<T> u0 = r.column(0), u1 = r.column(1), u2 = r.column(2);
+  auto inB = [&](const Vec3<T>& x) {
+    const Vec3<T> w = x - c;
+    return Vec3<T>{dot(w, u0), dot(w, u1), dot(w, u2)};
+  };
   Vec3<T> q[4], p[4];
-  T best = std::numeric_limits<T>::infinity();
   for (int k = 0; k < 4; ++k) {
     const Vec3<T> kb = corner(k, b0, b1);
     q[k] = c + u0 * kb.x + u1 * kb.y;
-    const Vec3<T> w = corner(k, a0, a1) - c;
-    p[k] = {dot(w, u0), dot(w, u1), dot(w, u2)};
+  }
+  const ClosestEdges edges_a = closestEdges(q, a0, a1);
+  if (edges_a.corner >= 0)
+    return pointRectangleSquared(inB(corner(edges_a.corner, a0, a1)), b0, b1);
+  for (int k = 0; k < 4; ++k) p[k] = inB(corner(k, a0, a1));
+  const ClosestEdges edges_b = closestEdges(p, b0, b1);
+  if (edges_b.corner >= 0) return pointRectangleSquared(q[edges_b.corner], a0, a1);
+  auto edgePair = [&](int k, int j) {
+    const Vec3<T> pa = corner(k, a0, a1);
+    return segmentDistanceSquared(pa, corner((k + 1) % 4, a0, a1) - pa, q[j],
+                                  q[(j + 1) % 4] - q[j]);
+  };
+  if (edges_a.edge >= 0 && edges_b.edge >= 0) return edgePair(edges_a.edge, edges_b.edge);
+  // One edge of a against all of b (a segment against a rectangle): its ends against b, its
+  // crossing of b's face, and b's edges.
+  if (edges_a.edge >= 0) {
+    const int k = edges_a.edge, k1 = (k + 1) % 4;
+    if (crossesFace(p[k], p[k1], b0, b1)) return T(0);
+    T best = std::min(pointRectangleSquared(p[k], b0, b1), pointRectangleSquared(p[k1], b0, b1));
+    for (int j = 0; j < 4; ++j) best = std::min(best, edgePair(k, j));
+    return best;
+  }
+  if (edges_b.edge >= 0) {
+    const int j = edges_b.edge, j1 = (j + 1) % 4;
+    if (crossesFace(q[j], q[j1], a0, a1)) return T(0);
+    T best = std::min(pointRectangleSquared(q[j], a0, a1), pointRectangleSquared(q[j1], a0, a1));
+    for (int k = 0; k < 4; ++k) best = std::min(best, edgePair(k, j));
+    return best;
+  }
+  T best = std::numeric_limits<T>::infinity();
+  for (int k = 0; k < 4; ++k) {
     best = std::min(best, pointRectangleSquared(q[k], a0, a1));
     best = std::min(best, pointRectangleSquared(p[k], b0, b1));
   }
@@ -155,20 +197,8 @@ T rectangleDistanceSquared(T a0, T a1, const Mat3<T>& r, const Vec3<T>& c, T b0,
     const int j = (k + 1) % 4;
     if (crossesFace(q[k], q[j], a0, a1) || crossesFace(p[k], p[j], b0, b1)) return T(0);
   }
-  // Edge k of a runs from its corner k to corner k + 1 (in a's frame); likewise for b. When all
-  // of b lies beyond the line of one of a's edges (all its corners at x ≥ a0, say), a's point of
-  // a closest pair is on that edge, since moving any other point of a towards the line brings
-  // it closer to every point of b; beyond two lines, it is their corner. The same holds for b.
-  const auto edgesA = closestEdges(q, a0, a1), edgesB = closestEdges(p, b0, b1);
-  if (edgesA.corner >= 0) return pointRectangleSquared(p[edgesA.corner], b0, b1);
-  if (edgesB.corner >= 0) return pointRectangleSquared(q[edgesB.corner], a0, a1);
-  for (int k = 0; k < 4; ++k) {
-    if (!(edgesA.mask & (1 << k))) continue;
-    const Vec3<T> pa = corner(k, a0, a1), da = corner((k + 1) % 4, a0, a1) - pa;
-    for (int j = 0; j < 4; ++j)
-      if (edgesB.mask & (1 << j))
-        best = std::min(best, segmentDistanceSquared(pa, da, q[j], q[(j + 1) % 4] - q[j]));
-  }
+  for (int k = 0; k < 4; ++k)
+    for (int j = 0; j < 4; ++j) best = std::min(best, edgePair(k, j));
   return best;
 }
 
