@@ -253,21 +253,19 @@ void descend(const ObbTree& a, const ObbTree& b, const Pose& rel, Leaf&& leaf) {
   }
 }
 
-// Node b's box in the frame of node a's box (b's mesh placed by `rel` in a's mesh frame):
+// Node b's box in the frame of node a's box, from b's box already placed in a's mesh frame:
 // r[i][j] = a.axis[i] · b.axis[j], t = b's centre in a's box coordinates.
 struct BoxPair {
   Mat3<double> r;
   Vec3d t;
 };
 
-inline BoxPair boxPair(const Obbd& a, const Obbd& b, const Pose& rel) {
+inline BoxPair boxPair(const Obbd& a, const Obbd& placed_b) {
   BoxPair f;
-  const Vec3d d = rel.rotation * b.center + rel.translation - a.center;
+  const Vec3d d = placed_b.center - a.center;
   f.t = {dot(a.axis[0], d), dot(a.axis[1], d), dot(a.axis[2], d)};
-  for (int j = 0; j < 3; ++j) {
-    const Vec3d bj = rel.rotation * b.axis[j];
-    for (int i = 0; i < 3; ++i) f.r[i][j] = dot(a.axis[i], bj);
-  }
+  for (int j = 0; j < 3; ++j)
+    for (int i = 0; i < 3; ++i) f.r[i][j] = dot(a.axis[i], placed_b.axis[j]);
   return f;
 }
 
@@ -289,11 +287,12 @@ inline double boxGap(const Vec3d& ea, const Vec3d& eb, const BoxPair& f) {
   return gap;
 }
 
-// The distance bound of a node pair: the larger of the box gap and the RSS distance, or
-// +∞ as soon as the box gap reaches `cutoff` (the pair cannot improve on it).
-inline double nodeBound(const ObbTree::Node& a, const ObbTree::Node& b, const Pose& rel,
-                        double cutoff) {
-  const BoxPair f = boxPair(a.box, b.box, rel);
+// The distance bound of a node pair (b's box placed in a's mesh frame by `rel`): the larger
+// of the box gap and the RSS distance, or +∞ as soon as the box gap reaches `cutoff` (the pair
+// cannot improve on it).
+inline double nodeBound(const ObbTree::Node& a, const ObbTree::Node& b, const Obbd& placed_b,
+                        const Pose& rel, double cutoff) {
+  const BoxPair f = boxPair(a.box, placed_b);
   const double gap = boxGap(a.box.extent, b.box.extent, f);
   if (gap >= cutoff) return std::numeric_limits<double>::infinity();
   const double rect =
@@ -442,18 +441,17 @@ TreeDistance minimumDistance(const ObbTree& a, const Pose& pa, const ObbTree& b,
     }
   };
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
-  auto push = [&](uint32_t ia, uint32_t ib) {
-    const double bound = nodeBound(a.nodes()[ia], b.nodes()[ib], rel, best.distance);
-    if (bound < best.distance) queue.push({bound, ia, ib});
-  };
-  push(0, 0);
   Vec3d wa{}, wb{};  // witnesses in a's frame
-  while (!queue.empty()) {
-    const Item item = queue.top();
-    queue.pop();
-    if (item.bound >= best.distance) break;
+  // The pair to expand next: taken from the queue, or kept from the last expansion when its
+  // nearer child pair is no farther than the queue's best (what the queue would give back).
+  Item item{
+      nodeBound(a.nodes()[0], b.nodes()[0], transformed(b.nodes()[0].box, rel), rel, best.distance),
+      0, 0};
+  while (item.bound < best.distance) {
     const ObbTree::Node& na = a.nodes()[item.ia];
     const ObbTree::Node& nb = b.nodes()[item.ib];
+    Item next[2]{};
+    int n_next = 0;
     if (na.isLeaf() && nb.isLeaf()) {
       for (uint32_t j = nb.first; j < nb.first + nb.count; ++j) {
         const Triangle3d tb = transformed(b.triangles()[j], rel);
@@ -470,17 +468,34 @@ TreeDistance minimumDistance(const ObbTree& a, const Pose& pa, const ObbTree& b,
         }
       }
       if (best.distance == 0) break;
+    } else {
+      const double ea = std::max({na.box.extent.x, na.box.extent.y, na.box.extent.z});
+      const double eb = std::max({nb.box.extent.x, nb.box.extent.y, nb.box.extent.z});
+      if (!na.isLeaf() && (nb.isLeaf() || ea >= eb)) {
+        const Obbd placed = transformed(nb.box, rel);  // shared by both children of a
+        for (uint32_t c = na.child; c <= na.child + 1; ++c)
+          next[n_next++] = {nodeBound(a.nodes()[c], nb, placed, rel, best.distance), c, item.ib};
+      } else {
+        for (uint32_t c = nb.child; c <= nb.child + 1; ++c) {
+          const ObbTree::Node& child = b.nodes()[c];
+          next[n_next++] = {nodeBound(na, child, transformed(child.box, rel), rel, best.distance),
+                            item.ia, c};
+        }
+      }
+      if (next[1] > next[0]) std::swap(next[0], next[1]);  // next[1]: the nearer
+    }
+    // Continue with the nearer child pair if the queue holds nothing nearer; queue the rest.
+    const bool keep =
+        n_next > 0 && next[1].bound < best.distance && (queue.empty() || !(next[1] > queue.top()));
+    if (n_next > 0 && next[0].bound < best.distance) queue.push(next[0]);
+    if (keep) {
+      item = next[1];
       continue;
     }
-    const double ea = std::max({na.box.extent.x, na.box.extent.y, na.box.extent.z});
-    const double eb = std::max({nb.box.extent.x, nb.box.extent.y, nb.box.extent.z});
-    if (!na.isLeaf() && (nb.isLeaf() || ea >= eb)) {
-      push(na.child, item.ib);
-      push(na.child + 1, item.ib);
-    } else {
-      push(item.ia, nb.child);
-      push(item.ia, nb.child + 1);
-    }
+    if (n_next > 0 && next[1].bound < best.distance) queue.push(next[1]);
+    if (queue.empty()) break;
+    item = queue.top();
+    queue.pop();
   }
   best.point_a = pa.rotation * wa + pa.translation;
   best.point_b = pa.rotation * wb + pa.translation;
