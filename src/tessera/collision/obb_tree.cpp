@@ -424,33 +424,36 @@ std::vector<std::pair<uint32_t, uint32_t>> contacts(const ObbTree& a, const Pose
   return out;
 }
 
-// Best-first branch and bound over node pairs ordered by the box-gap lower bound: a pair
-// whose bound is no less than the best distance found cannot improve it, and since pairs
-// come out in increasing bound, the first such pair ends the search.
+// Best-first branch and bound over node pairs ordered by their lower bound (nodeBound: box gap
+// and RSS distance): a pair whose bound is no less than the best distance found cannot improve
+// it, and since pairs come out in increasing bound, the first such pair ends the search. A
+// pair is expanded into its children on the larger side, or on both sides when the two boxes
+// are of a size (fewer expansions for the same bounds); leaf pairs get exact triangle
+// distances, after the plane-gap filter.
 TreeDistance minimumDistance(const ObbTree& a, const Pose& pa, const ObbTree& b, const Pose& pb) {
   TreeDistance best;
   best.distance = std::numeric_limits<double>::infinity();
   best.triangle_a = best.triangle_b = UINT32_MAX;
   if (a.empty() || b.empty()) return best;
   const Pose rel = relative(pa, pb);
+  // Ordered by the bound alone: equal bounds come out in an order fixed by the sequence of
+  // operations, which depends only on the input, so the result is deterministic.
   struct Item {
     double bound;
     uint32_t ia, ib;
-    bool operator>(const Item& o) const {
-      return bound > o.bound || (bound == o.bound && (ia > o.ia || (ia == o.ia && ib > o.ib)));
-    }
+    bool operator>(const Item& o) const { return bound > o.bound; }
   };
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> queue;
   Vec3d wa{}, wb{};  // witnesses in a's frame
   // The pair to expand next: taken from the queue, or kept from the last expansion when its
-  // nearer child pair is no farther than the queue's best (what the queue would give back).
+  // nearest child pair is no farther than the queue's best (what the queue would give back).
   Item item{
       nodeBound(a.nodes()[0], b.nodes()[0], transformed(b.nodes()[0].box, rel), rel, best.distance),
       0, 0};
   while (item.bound < best.distance) {
     const ObbTree::Node& na = a.nodes()[item.ia];
     const ObbTree::Node& nb = b.nodes()[item.ib];
-    Item next[2]{};
+    Item next[4]{};
     int n_next = 0;
     if (na.isLeaf() && nb.isLeaf()) {
       for (uint32_t j = nb.first; j < nb.first + nb.count; ++j) {
@@ -471,28 +474,31 @@ TreeDistance minimumDistance(const ObbTree& a, const Pose& pa, const ObbTree& b,
     } else {
       const double ea = std::max({na.box.extent.x, na.box.extent.y, na.box.extent.z});
       const double eb = std::max({nb.box.extent.x, nb.box.extent.y, nb.box.extent.z});
-      if (!na.isLeaf() && (nb.isLeaf() || ea >= eb)) {
-        const Obbd placed = transformed(nb.box, rel);  // shared by both children of a
-        for (uint32_t c = na.child; c <= na.child + 1; ++c)
-          next[n_next++] = {nodeBound(a.nodes()[c], nb, placed, rel, best.distance), c, item.ib};
-      } else {
-        for (uint32_t c = nb.child; c <= nb.child + 1; ++c) {
-          const ObbTree::Node& child = b.nodes()[c];
-          next[n_next++] = {nodeBound(na, child, transformed(child.box, rel), rel, best.distance),
-                            item.ia, c};
-        }
+      // Descend a, b, or both when their boxes are of a size (each within twice the other).
+      const bool split_a = !na.isLeaf() && (nb.isLeaf() || 2 * ea >= eb);
+      const bool split_b = !nb.isLeaf() && (na.isLeaf() || 2 * eb >= ea);
+      const uint32_t a0 = split_a ? na.child : item.ia, a1 = split_a ? na.child + 1 : item.ia;
+      const uint32_t b0 = split_b ? nb.child : item.ib, b1 = split_b ? nb.child + 1 : item.ib;
+      for (uint32_t jb = b0; jb <= b1; ++jb) {
+        const ObbTree::Node& child_b = b.nodes()[jb];
+        const Obbd placed = transformed(child_b.box, rel);  // shared by a's children
+        for (uint32_t ja = a0; ja <= a1; ++ja)
+          next[n_next++] = {nodeBound(a.nodes()[ja], child_b, placed, rel, best.distance), ja, jb};
       }
-      if (next[1] > next[0]) std::swap(next[0], next[1]);  // next[1]: the nearer
     }
-    // Continue with the nearer child pair if the queue holds nothing nearer; queue the rest.
-    const bool keep =
-        n_next > 0 && next[1].bound < best.distance && (queue.empty() || !(next[1] > queue.top()));
-    if (n_next > 0 && next[0].bound < best.distance) queue.push(next[0]);
-    if (keep) {
-      item = next[1];
-      continue;
+    // Continue with the nearest child pair if the queue holds nothing nearer; queue the rest.
+    int nearest = -1;
+    for (int k = 0; k < n_next; ++k)
+      if (next[k].bound < best.distance && (nearest < 0 || next[nearest] > next[k])) nearest = k;
+    for (int k = 0; k < n_next; ++k)
+      if (k != nearest && next[k].bound < best.distance) queue.push(next[k]);
+    if (nearest >= 0) {
+      if (queue.empty() || !(next[nearest] > queue.top())) {
+        item = next[nearest];
+        continue;
+      }
+      queue.push(next[nearest]);
     }
-    if (n_next > 0 && next[1].bound < best.distance) queue.push(next[1]);
     if (queue.empty()) break;
     item = queue.top();
     queue.pop();
