@@ -269,39 +269,19 @@ inline BoxPair boxPair(const Obbd& a, const Obbd& placed_b) {
   return f;
 }
 
-// A lower bound on the distance between two boxes: the widest gap between their projections
-// on the six face axes (0 when they may overlap).
-inline double boxGap(const Vec3d& ea, const Vec3d& eb, const BoxPair& f) {
-  double gap = 0;
-  for (int i = 0; i < 3; ++i) {
-    const double rb =
-        std::abs(f.r[i][0]) * eb.x + std::abs(f.r[i][1]) * eb.y + std::abs(f.r[i][2]) * eb.z;
-    gap = std::max(gap, std::abs(f.t[i]) - ea[i] - rb);
-  }
-  for (int j = 0; j < 3; ++j) {
-    const double s = f.r[0][j] * f.t.x + f.r[1][j] * f.t.y + f.r[2][j] * f.t.z;
-    const double ra =
-        std::abs(f.r[0][j]) * ea.x + std::abs(f.r[1][j]) * ea.y + std::abs(f.r[2][j]) * ea.z;
-    gap = std::max(gap, std::abs(s) - ra - eb[j]);
-  }
-  return gap;
-}
-
-// The distance bound of a node pair (b's box placed in a's mesh frame by `rel`): the larger
-// of the box gap and the RSS distance, or +∞ as soon as the box gap reaches `cutoff` (the pair
-// cannot improve on it).
+// The distance bound of a node pair (b's box placed in a's mesh frame by `rel`): the distance
+// between their rectangle swept spheres. (The gap between the boxes on their face axes, tried
+// as a second bound, cost more than the pairs it pruned.)
 inline double nodeBound(const ObbTree::Node& a, const ObbTree::Node& b, const Obbd& placed_b,
-                        const Pose& rel, double cutoff) {
+                        const Pose& rel) {
   const BoxPair f = boxPair(a.box, placed_b);
-  const double gap = boxGap(a.box.extent, b.box.extent, f);
-  if (gap >= cutoff) return std::numeric_limits<double>::infinity();
   const double rect =
       rectangleDistanceSquared(a.rect[0], a.rect[1], f.r, f.t, b.rect[0], b.rect[1]);
   // The sizes and positions, by their L1 norms (≥ the lengths, no square roots).
   auto l1 = [](const Vec3d& v) { return std::abs(v.x) + std::abs(v.y) + std::abs(v.z); };
   const double scale = l1(a.box.center) + l1(b.box.center) + l1(rel.translation) + a.rect[0] +
                        a.rect[1] + b.rect[0] + b.rect[1] + a.box.extent.z + b.box.extent.z;
-  return std::max(gap, distanceLowerBound(rect, a.box.extent.z, b.box.extent.z, scale));
+  return distanceLowerBound(rect, a.box.extent.z, b.box.extent.z, scale);
 }
 
 // A lower bound on the distance between two triangles: how far one lies entirely on one side
@@ -424,8 +404,8 @@ std::vector<std::pair<uint32_t, uint32_t>> contacts(const ObbTree& a, const Pose
   return out;
 }
 
-// Best-first branch and bound over node pairs ordered by their lower bound (nodeBound: box gap
-// and RSS distance): a pair whose bound is no less than the best distance found cannot improve
+// Best-first branch and bound over node pairs ordered by their lower bound (nodeBound, the RSS
+// distance): a pair whose bound is no less than the best distance found cannot improve
 // it, and since pairs come out in increasing bound, the first such pair ends the search. A
 // pair is expanded into its children on the larger side, or on both sides when the two boxes
 // are of a size (fewer expansions for the same bounds); leaf pairs get exact triangle
@@ -447,9 +427,7 @@ TreeDistance minimumDistance(const ObbTree& a, const Pose& pa, const ObbTree& b,
   Vec3d wa{}, wb{};  // witnesses in a's frame
   // The pair to expand next: taken from the queue, or kept from the last expansion when its
   // nearest child pair is no farther than the queue's best (what the queue would give back).
-  Item item{
-      nodeBound(a.nodes()[0], b.nodes()[0], transformed(b.nodes()[0].box, rel), rel, best.distance),
-      0, 0};
+  Item item{nodeBound(a.nodes()[0], b.nodes()[0], transformed(b.nodes()[0].box, rel), rel), 0, 0};
   while (item.bound < best.distance) {
     const ObbTree::Node& na = a.nodes()[item.ia];
     const ObbTree::Node& nb = b.nodes()[item.ib];
@@ -483,7 +461,7 @@ TreeDistance minimumDistance(const ObbTree& a, const Pose& pa, const ObbTree& b,
         const ObbTree::Node& child_b = b.nodes()[jb];
         const Obbd placed = transformed(child_b.box, rel);  // shared by a's children
         for (uint32_t ja = a0; ja <= a1; ++ja)
-          next[n_next++] = {nodeBound(a.nodes()[ja], child_b, placed, rel, best.distance), ja, jb};
+          next[n_next++] = {nodeBound(a.nodes()[ja], child_b, placed, rel), ja, jb};
       }
     }
     // Continue with the nearest child pair if the queue holds nothing nearer; queue the rest.
