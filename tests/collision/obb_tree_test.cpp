@@ -247,6 +247,8 @@ TEST(ObbTree, BuildIsTheSameOnAnyThreadCount) {
     ASSERT_EQ(std::memcmp(&x.box, &y.box, sizeof x.box), 0) << "node " << i;
     ASSERT_EQ(x.rect[0], y.rect[0]);
     ASSERT_EQ(x.rect[1], y.rect[1]);
+    ASSERT_EQ(x.rect_offset[0], y.rect_offset[0]);
+    ASSERT_EQ(x.rect_offset[1], y.rect_offset[1]);
     ASSERT_EQ(x.first, y.first);
     ASSERT_EQ(x.count, y.count);
     ASSERT_EQ(x.child, y.child);

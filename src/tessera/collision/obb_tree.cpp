@@ -142,6 +142,9 @@ struct Builder {
         const Rssd rss = fitRss(box, points);
         node.rect[0] = rss.length[0];
         node.rect[1] = rss.length[1];
+        const Vec3d offset = box.toLocal(rss.center);
+        node.rect_offset[0] = offset.x;
+        node.rect_offset[1] = offset.y;
       }
       if (count <= in.options.leaf_triangles) {
         node.first = first;
@@ -275,12 +278,18 @@ inline BoxPair boxPair(const Obbd& a, const Obbd& placed_b) {
 inline double nodeBound(const ObbTree::Node& a, const ObbTree::Node& b, const Obbd& placed_b,
                         const Pose& rel) {
   const BoxPair f = boxPair(a.box, placed_b);
-  const double rect =
-      rectangleDistanceSquared(a.rect[0], a.rect[1], f.r, f.t, b.rect[0], b.rect[1]);
+  // b's rectangle centre relative to a's, in a's box frame.
+  const Vec3d t{
+      f.t.x + f.r[0][0] * b.rect_offset[0] + f.r[0][1] * b.rect_offset[1] - a.rect_offset[0],
+      f.t.y + f.r[1][0] * b.rect_offset[0] + f.r[1][1] * b.rect_offset[1] - a.rect_offset[1],
+      f.t.z + f.r[2][0] * b.rect_offset[0] + f.r[2][1] * b.rect_offset[1]};
+  const double rect = rectangleDistanceSquared(a.rect[0], a.rect[1], f.r, t, b.rect[0], b.rect[1]);
   // The sizes and positions, by their L1 norms (≥ the lengths, no square roots).
   auto l1 = [](const Vec3d& v) { return std::abs(v.x) + std::abs(v.y) + std::abs(v.z); };
   const double scale = l1(a.box.center) + l1(b.box.center) + l1(rel.translation) + a.rect[0] +
-                       a.rect[1] + b.rect[0] + b.rect[1] + a.box.extent.z + b.box.extent.z;
+                       a.rect[1] + b.rect[0] + b.rect[1] + a.box.extent.z + b.box.extent.z +
+                       std::abs(a.rect_offset[0]) + std::abs(a.rect_offset[1]) +
+                       std::abs(b.rect_offset[0]) + std::abs(b.rect_offset[1]);
   return distanceLowerBound(rect, a.box.extent.z, b.box.extent.z, scale);
 }
 

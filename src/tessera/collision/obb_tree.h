@@ -44,17 +44,21 @@ struct Pose {
 class ObbTree {
  public:
   // A node's box also carries a rectangle swept sphere in the same frame (tessera/geometry/
-  // rss.h: the rectangle of half-lengths `rect` in the plane of axes 0 and 1, the radius the
-  // box's extent along axis 2), the bound of the minimum-distance query.
+  // rss.h: the rectangle of half-lengths `rect` in the plane of axes 0 and 1, centred at
+  // `rect_offset` along them from the box's centre; the radius the box's extent along axis 2),
+  // the bound of the minimum-distance query.
   struct Node {
     Obbd box;
     double rect[2] = {0, 0};
+    double rect_offset[2] = {0, 0};
     uint32_t first = 0, count = 0;  // triangles [first, first + count) when a leaf
     uint32_t child = 0;             // else children at child and child + 1
     bool isLeaf() const { return count > 0; }
     Rssd rss() const {
-      return {
-          box.center, {box.axis[0], box.axis[1], box.axis[2]}, {rect[0], rect[1]}, box.extent.z};
+      return {box.toWorld({rect_offset[0], rect_offset[1], 0}),
+              {box.axis[0], box.axis[1], box.axis[2]},
+              {rect[0], rect[1]},
+              box.extent.z};
     }
   };
 

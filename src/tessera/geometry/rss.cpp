@@ -120,24 +120,33 @@ Rssd fitRss(const Obbd& box, std::span<const Vec3d> points) {
   Rssd rss;
   for (int i = 0; i < 3; ++i) rss.axis[i] = box.axis[i];
   if (box.isEmpty()) return rss;
-  rss.center = box.center;
   rss.radius = box.extent.z;
-  // A point at height z above the rectangle is covered by the swept sphere while its in-plane
-  // overhang (dx, dy) has dx² + dy² ≤ r² − z²; dx, dy ≤ √((r² − z²) / 2) is enough. The cap
-  // is at most r/√2, so the half-lengths start there and only points beyond them are looked at.
+  // A point at height z above the rectangle's plane is covered by the swept sphere while its
+  // in-plane overhang (dx, dy) has dx² + dy² ≤ r² − z²; dx, dy ≤ cap = √((r² − z²) / 2) is
+  // enough. So along each axis the rectangle must reach from max(x − cap) down to min(x + cap)
+  // over the points (when that range is empty, any place in it is covered: a zero length at
+  // its middle). The cap is at most r/√2, so the ends start from the box's less r/√2 and only
+  // points beyond them are looked at.
   const double max_cap = rss.radius * std::sqrt(0.5);
-  double l0 = std::max(0.0, box.extent.x - max_cap), l1 = std::max(0.0, box.extent.y - max_cap);
+  double hi[2] = {box.extent.x - max_cap, box.extent.y - max_cap};
+  double lo[2] = {-hi[0], -hi[1]};
   for (const Vec3d& p : points) {
     const Vec3d d = p - box.center;
-    const double x = std::abs(dot(box.axis[0], d)), y = std::abs(dot(box.axis[1], d));
-    if (x <= l0 && y <= l1) continue;  // moves neither half-length
+    const double x[2] = {dot(box.axis[0], d), dot(box.axis[1], d)};
+    if (x[0] <= hi[0] && x[0] >= lo[0] && x[1] <= hi[1] && x[1] >= lo[1]) continue;
     const double z = dot(box.axis[2], d);
     const double cap = std::sqrt(std::max(0.0, (rss.radius * rss.radius - z * z) * 0.5));
-    l0 = std::max(l0, x - cap);
-    l1 = std::max(l1, y - cap);
+    for (int i = 0; i < 2; ++i) {
+      hi[i] = std::max(hi[i], x[i] - cap);
+      lo[i] = std::min(lo[i], x[i] + cap);
+    }
   }
-  rss.length[0] = l0;
-  rss.length[1] = l1;
+  Vec3d offset{0, 0, 0};
+  for (int i = 0; i < 2; ++i) {
+    offset[i] = 0.5 * (hi[i] + lo[i]);
+    rss.length[i] = std::max(0.0, 0.5 * (hi[i] - lo[i]));
+  }
+  rss.center = box.toWorld(offset);
   return rss;
 }
 

@@ -29,9 +29,10 @@ struct RssT {
 using Rss = RssT<float>;
 using Rssd = RssT<double>;
 
-// The RSS in the frame of `box` that holds `points` (which the box holds): centred on the
-// box, its radius the box's extent along the normal, each rectangle half-length shrunk below
-// the box's where the sphere's cap still covers the points. Every point lies within the RSS (to
+// The RSS in the frame of `box` that holds `points` (which the box holds): its rectangle in
+// the box's mid-plane, its radius the box's extent along the normal, each rectangle end
+// pulled in from the box's side as far as the sphere's cap still covers the points (so the
+// rectangle's centre may move off the box's). Every point lies within the RSS (to
 // rounding). An empty box gives a zero RSS at the origin.
 Rssd fitRss(const Obbd& box, std::span<const Vec3d> points);
 
