@@ -10,6 +10,7 @@
 #include "tessera/geometry/distance.h"
 #include "tessera/geometry/obb_fit.h"
 #include "tessera/geometry/separating_axis.h"
+#include "tessera/geometry/triangle_exact.h"
 
 namespace tessera {
 
@@ -389,7 +390,7 @@ bool collide(const ObbTree& a, const Pose& pa, const ObbTree& b, const Pose& pb)
     for (uint32_t j = nb.first; j < nb.first + nb.count && !hit; ++j) {
       const Triangle3d tb = transformed(b.triangles()[j], rel);
       for (uint32_t i = na.first; i < na.first + na.count && !hit; ++i)
-        hit = testIntersection(a.triangles()[i], tb);
+        hit = testIntersectionExact(a.triangles()[i], tb);
     }
     return hit;
   });
@@ -404,7 +405,7 @@ std::vector<std::pair<uint32_t, uint32_t>> contacts(const ObbTree& a, const Pose
     for (uint32_t j = nb.first; j < nb.first + nb.count; ++j) {
       const Triangle3d tb = transformed(b.triangles()[j], rel);
       for (uint32_t i = na.first; i < na.first + na.count; ++i)
-        if (testIntersection(a.triangles()[i], tb))
+        if (testIntersectionExact(a.triangles()[i], tb))
           out.emplace_back(a.triangleId(i), b.triangleId(j));
     }
     return false;

@@ -78,10 +78,13 @@ class ObbTree {
   std::vector<uint32_t> ids_;
 };
 
-// Does mesh a at pose pa touch mesh b at pose pb (closed triangles: touching counts)?
+// Does mesh a at pose pa touch mesh b at pose pb (closed triangles: touching counts)? The
+// triangle pairs are decided by exact predicates (tessera/geometry/triangle_exact.h) on b's
+// triangles as placed in a's frame (the placement itself is rounded once).
 bool collide(const ObbTree& a, const Pose& pa, const ObbTree& b, const Pose& pb);
 
-// Every intersecting triangle pair (mesh triangle numbers of a, of b), sorted.
+// Every intersecting triangle pair (mesh triangle numbers of a, of b), sorted; decided as in
+// collide().
 std::vector<std::pair<uint32_t, uint32_t>> contacts(const ObbTree& a, const Pose& pa,
                                                     const ObbTree& b, const Pose& pb);
 
