@@ -1,6 +1,7 @@
 // Peer benchmark: Tessera's OBB trees (tessera/collision/obb_tree.h: build, the double-recursion
 // boolean query, all contacting triangle pairs, minimum distance) against FCL 0.7
-// (fcl::BVHModel<fcl::OBBRSSd>) on the same triangles and the same poses — issue 7 "Speed".
+// (fcl::BVHModel<fcl::OBBRSSd>) on the same triangles and the same poses, and the boolean query
+// against Bullet 3.24 GImpact (btGImpactMeshShape) as a second peer — issue 7 "Speed".
 //
 //   TESSERA_MESHES=/work/data/meshes build-bench/peer_collide_peer --benchmark_repetitions=3
 //       --benchmark_report_aggregates_only=true
@@ -10,18 +11,36 @@
 // the identity; B = bunny00.off centred the same way and scaled so that its bounding-box diagonal
 // equals A's (D). The centring and scaling are done once in float on the TriangleMesh that
 // Tessera builds from; FCL gets the same vertices widened to double and the same index triples
-// (mesh order), so both libraries hold bit-identical double triangles.
+// (mesh order), so both libraries hold bit-identical double triangles. Bullet gets the same
+// double vertex array (btTriangleIndexVertexArray, PHY_DOUBLE, the same uint32 index triples)
+// but computes in float: the Debian build has btScalar = float (its pkg-config cflags carry no
+// BT_USE_DOUBLE_PRECISION, and libBulletCollision exports setMargin(float)). Each vertex is read
+// and rounded to float on use, which is exact since the doubles are widened floats, so Bullet
+// too holds the same triangles; the pose and every product after it are float.
 // Poses of B (fixed seed, 10,000): a uniformly random rotation (a unit quaternion from four
 // standard normals, normalised) and a translation of length uniform in [0, 1.2 D] in a uniformly
 // random direction (three normals, normalised). Tessera gets them as Pose, FCL as Transform3d
-// with the same rotation matrix and translation.
+// with the same rotation matrix and translation, Bullet as btTransform (the same matrix and
+// translation rounded to float).
 //   build/armadillo   Tessera: ObbTree::build (mean split, one triangle per leaf) on all
 //                     threads (the subtrees below the top four levels in parallel), and
 //                     build/armadillo/tessera_1thread the same on one thread;
 //                     FCL: beginModel / addSubModel / endModel (its default, mean split, one
 //                     triangle per leaf); none with the destructor; wall-clock time
 //   boolean           every pose once per iteration, counting the colliding ones: collide()
-//                     vs fcl::collide with the default CollisionRequest (boolean, one contact)
+//                     vs fcl::collide with the default CollisionRequest (boolean, one contact);
+//                     boolean/bullet only the first 1,000 poses (GImpact has no early exit: it
+//                     collects every overlapping leaf pair and clips every triangle pair, a few
+//                     ms per pose; all 10,000 would take ~25 s an iteration): both meshes as
+//                     btGImpactMeshShape with margin 0 (set before updateBound, so the leaf
+//                     boxes are tight and a contact needs the triangles to meet, not come within
+//                     the parts' default 0.1 margin), A at the identity, B at the pose, the
+//                     btGImpactCollisionAlgorithm the btCollisionDispatcher finds for the pair
+//                     (btGImpactCollisionAlgorithm::registerAlgorithm) made and run once per
+//                     pose, as btCollisionWorld::contactPairTest does, but from the dispatcher's
+//                     contact-point table (registerAlgorithm fills only that one, and
+//                     contactPairTest looks in the closest-points one); the pose collides when
+//                     the algorithm reports any contact point
 //   distance          the first 500 poses where B does not touch A: minimumDistance() vs
 //                     fcl::distance with the default DistanceRequest (exact: rel_err = abs_err
 //                     = 0, no nearest points)
@@ -33,8 +52,11 @@
 //                     contacts per pair), for reference only
 // Queries single-threaded, CPU time. Before the runs, outside any timing, every query is made once
 // by both libraries and the answers compared: boolean disagreements and the collide fraction, the
-// worst relative distance difference (tolerance 1e-6), the poses whose contact pair sets differ.
-// After the runs a table of medians and tessera/fcl ratios.
+// worst relative distance difference (tolerance 1e-6), the poses whose contact pair sets differ;
+// and Bullet's boolean answer on all 10,000 poses against Tessera's and FCL's (GImpact's
+// triangle test clips each triangle by the other's edge planes in float, so it may differ on
+// poses where the meshes barely touch; reported, not tuned for). After the runs a table of
+// medians and tessera/peer ratios.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -63,6 +85,18 @@
 #include <fcl/narrowphase/distance.h>
 #endif
 
+#ifdef TESSERA_HAVE_BULLET
+#include <BulletCollision/CollisionDispatch/btCollisionDispatcher.h>
+#include <BulletCollision/CollisionDispatch/btCollisionObject.h>
+#include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
+#include <BulletCollision/CollisionDispatch/btDefaultCollisionConfiguration.h>
+#include <BulletCollision/CollisionDispatch/btManifoldResult.h>
+#include <BulletCollision/CollisionShapes/btTriangleIndexVertexArray.h>
+#include <BulletCollision/Gimpact/btGImpactCollisionAlgorithm.h>
+#include <BulletCollision/Gimpact/btGImpactShape.h>
+#include <LinearMath/btScalar.h>
+#endif
+
 namespace {
 
 using namespace tessera;
@@ -73,6 +107,7 @@ constexpr double kMaxDistance = 1.2;  // centre distance, in units of the boundi
 constexpr size_t kDistancePoses = 500;
 constexpr size_t kContactPoses = 500;
 constexpr double kDistanceTolerance = 1e-6;  // relative
+constexpr size_t kBulletPoses = 1000;        // boolean/bullet: the first ones (see the header)
 
 struct Setup {
   bool ok = false;
@@ -458,6 +493,160 @@ std::map<std::string, std::string> compare() {
 #endif  // TESSERA_HAVE_FCL
 
 // ---------------------------------------------------------------------------------------------
+// Bullet GImpact
+
+#ifdef TESSERA_HAVE_BULLET
+
+// One mesh: the double vertices and index triples the btTriangleIndexVertexArray points into
+// (it copies nothing), and the GImpact shape over it.
+struct BulletMesh {
+  std::vector<double> vertices;  // x, y, z per vertex
+  std::vector<uint32_t> indices;
+  std::unique_ptr<btTriangleIndexVertexArray> array;
+  std::unique_ptr<btGImpactMeshShape> shape;
+};
+
+void bulletBuild(BulletMesh& out, const TriangleMesh& m) {
+  out.vertices.reserve(3 * m.positions.size());
+  for (const Vec3f& p : m.positions)
+    out.vertices.insert(out.vertices.end(), {double(p.x), double(p.y), double(p.z)});
+  out.indices = m.indices;
+  btIndexedMesh part;
+  part.m_numTriangles = int(m.triangleCount());
+  part.m_triangleIndexBase = reinterpret_cast<const unsigned char*>(out.indices.data());
+  part.m_triangleIndexStride = 3 * sizeof(uint32_t);
+  part.m_numVertices = int(m.positions.size());
+  part.m_vertexBase = reinterpret_cast<const unsigned char*>(out.vertices.data());
+  part.m_vertexStride = 3 * sizeof(double);
+  part.m_vertexType = PHY_DOUBLE;
+  out.array = std::make_unique<btTriangleIndexVertexArray>();
+  out.array->addIndexedMesh(part, PHY_INTEGER);
+  out.shape = std::make_unique<btGImpactMeshShape>(out.array.get());
+  out.shape->setMargin(0);  // before updateBound: the leaf boxes are built with the margin
+  out.shape->updateBound();
+}
+
+btTransform bulletPose(const Pose& p) {
+  const auto& r = p.rotation;
+  return btTransform(
+      btMatrix3x3(btScalar(r[0][0]), btScalar(r[0][1]), btScalar(r[0][2]), btScalar(r[1][0]),
+                  btScalar(r[1][1]), btScalar(r[1][2]), btScalar(r[2][0]), btScalar(r[2][1]),
+                  btScalar(r[2][2])),
+      btVector3(btScalar(p.translation.x), btScalar(p.translation.y), btScalar(p.translation.z)));
+}
+
+// The dispatcher and its objects are used by each query (B's transform, the algorithm and its
+// manifold from the dispatcher's pools), so the set-up is not const.
+struct BulletSetup {
+  BulletMesh a, b;
+  std::unique_ptr<btDefaultCollisionConfiguration> configuration;
+  std::unique_ptr<btCollisionDispatcher> dispatcher;
+  btCollisionObject object_a, object_b;
+  btDispatcherInfo info;
+  std::vector<btTransform> poses;
+};
+
+BulletSetup& bulletSetup() {
+  static BulletSetup u;
+  static const bool built = [] {
+    const Setup& s = setup();
+    if (!s.ok) return false;
+    bulletBuild(u.a, s.a);
+    bulletBuild(u.b, s.b);
+    u.configuration = std::make_unique<btDefaultCollisionConfiguration>();
+    u.dispatcher = std::make_unique<btCollisionDispatcher>(u.configuration.get());
+    btGImpactCollisionAlgorithm::registerAlgorithm(u.dispatcher.get());
+    u.object_a.setCollisionShape(u.a.shape.get());
+    u.object_a.setWorldTransform(btTransform::getIdentity());
+    u.object_b.setCollisionShape(u.b.shape.get());
+    u.poses.reserve(s.poses.size());
+    for (const Pose& p : s.poses) u.poses.push_back(bulletPose(p));
+    return true;
+  }();
+  (void)built;
+  return u;
+}
+
+// Records whether GImpact reported any contact; the points themselves are not kept (the
+// manifold the algorithm attached stays empty).
+class BulletHit : public btManifoldResult {
+ public:
+  using btManifoldResult::btManifoldResult;
+  void addContactPoint(const btVector3&, const btVector3&, btScalar) override { hit = true; }
+  bool hit = false;
+};
+
+// What btCollisionWorld::contactPairTest does, with the contact-point algorithm (GImpact
+// registers none for closest points, the table contactPairTest looks in).
+bool bulletCollide(BulletSetup& u, size_t pose) {
+  u.object_b.setWorldTransform(u.poses[pose]);
+  const btCollisionObjectWrapper wa(nullptr, u.object_a.getCollisionShape(), &u.object_a,
+                                    u.object_a.getWorldTransform(), -1, -1);
+  const btCollisionObjectWrapper wb(nullptr, u.object_b.getCollisionShape(), &u.object_b,
+                                    u.object_b.getWorldTransform(), -1, -1);
+  btCollisionAlgorithm* algorithm =
+      u.dispatcher->findAlgorithm(&wa, &wb, nullptr, BT_CONTACT_POINT_ALGORITHMS);
+  BulletHit result(&wa, &wb);
+  algorithm->processCollision(&wa, &wb, u.info, &result);
+  algorithm->~btCollisionAlgorithm();
+  u.dispatcher->freeCollisionAlgorithm(algorithm);
+  return result.hit;
+}
+
+void bmBulletBoolean(benchmark::State& state) {
+  if (!ready(state)) return;
+  BulletSetup& u = bulletSetup();
+  const size_t n = std::min(kBulletPoses, u.poses.size());
+  size_t hits = 0;
+  for (auto _ : state) {
+    hits = 0;
+    for (size_t i = 0; i < n; ++i) hits += bulletCollide(u, i);
+    benchmark::DoNotOptimize(hits);
+  }
+  state.counters["colliding"] = double(hits);
+  queryRate(state, n);
+}
+
+// Bullet's boolean answer on every pose against Tessera's (and FCL's), outside the timing.
+void compareBullet(std::map<std::string, std::string>& out) {
+  const Setup& s = setup();
+  if (!s.ok) return;
+  BulletSetup& u = bulletSetup();
+  const Pose identity;
+  size_t differ_t = 0, hits_b = 0, hits_t = 0;
+#ifdef TESSERA_HAVE_FCL
+  const FclSetup& f = fclSetup();
+  size_t differ_f = 0, hits_f = 0;
+#endif
+  for (size_t i = 0; i < s.poses.size(); ++i) {
+    const bool b = bulletCollide(u, i);
+    const bool t = collide(s.tree_a, identity, s.tree_b, s.poses[i]);
+    hits_b += b, hits_t += t, differ_t += b != t;
+#ifdef TESSERA_HAVE_FCL
+    const bool c = fclCollide(f, i);
+    hits_f += c, differ_f += b != c;
+#endif
+  }
+  const double n = double(s.poses.size());
+  char text[256];
+#ifdef TESSERA_HAVE_FCL
+  std::snprintf(text, sizeof text,
+                "%zu | %zu of %zu poses differ from tessera | fcl; collide %.2f%% (bullet) | "
+                "%.2f%% | %.2f%%",
+                differ_t, differ_f, s.poses.size(), 100.0 * double(hits_b) / n,
+                100.0 * double(hits_t) / n, 100.0 * double(hits_f) / n);
+#else
+  std::snprintf(text, sizeof text,
+                "%zu of %zu poses differ from tessera; collide %.2f%% (bullet) | %.2f%%", differ_t,
+                s.poses.size(), 100.0 * double(hits_b) / n, 100.0 * double(hits_t) / n);
+#endif
+  out["bullet"] = text;
+  std::printf("bullet boolean agreement: %s\n", text);
+}
+
+#endif  // TESSERA_HAVE_BULLET
+
+// ---------------------------------------------------------------------------------------------
 
 class RatioReporter : public tessera::bench::MedianReporter {
  public:
@@ -469,7 +658,7 @@ class RatioReporter : public tessera::bench::MedianReporter {
         "triangles), B = bunny00 (%zu triangles), %zu poses\n",
         s.a.triangleCount(), s.b.triangleCount(), s.poses.size());
     std::printf("%-20s %8s %10s %10s %12s %12s %9s\n", "benchmark", "queries", "tessera ms",
-                "fcl ms", "tessera q/s", "fcl q/s", "T/F q/s");
+                "peer ms", "tessera q/s", "peer q/s", "T/P q/s");
     auto q = [](const Row* r) {
       if (!r) return 0.0;
       auto it = r->counters.find("queries/s");
@@ -487,6 +676,8 @@ class RatioReporter : public tessera::bench::MedianReporter {
     line("build/armadillo", 1, "build/armadillo/tessera", "build/armadillo/fcl");
     line("build (1 thread)", 1, "build/armadillo/tessera_1thread", "build/armadillo/fcl");
     line("boolean", s.poses.size(), "boolean/tessera", "boolean/fcl");
+    line("boolean (bullet 1k)", std::min(kBulletPoses, s.poses.size()), "boolean/tessera",
+         "boolean/bullet");
     line("distance", s.separate.size(), "distance/tessera", "distance/fcl");
     line("contacts", s.touching.size(), "contacts/tessera", "contacts/fcl");
     line("contacts (points)", s.touching.size(), "contacts/tessera", "contacts/fcl_points");
@@ -495,7 +686,10 @@ class RatioReporter : public tessera::bench::MedianReporter {
     if (bt && b1 && bf && bf->real > 0)
       std::printf("build wall-time ratio tessera/fcl: %.3f (%d threads), %.3f (1 thread)\n",
                   bt->real / bf->real, hardwareThreads(), b1->real / bf->real);
-    std::printf("T/F q/s = tessera / fcl queries per second (> 1: tessera faster)\n");
+    std::printf(
+        "peer = fcl, or bullet on the bullet line (its first %zu poses; tessera ms there is for "
+        "all %zu); T/P q/s = tessera / peer queries per second (> 1: tessera faster)\n",
+        std::min(kBulletPoses, s.poses.size()), s.poses.size());
     for (const auto& [k, v] : agreement) std::printf("agreement %-9s %s\n", k.c_str(), v.c_str());
   }
 };
@@ -515,11 +709,21 @@ int main(int argc, char** argv) {
   std::fprintf(stderr,
                "note: built without FCL (libfcl-dev, TESSERA_HAVE_FCL); FCL rows skipped\n");
 #endif
+#ifdef TESSERA_HAVE_BULLET
+  std::printf("peer: Bullet %d.%02d, btGImpactMeshShape, margin 0, btScalar = %s\n",
+              BT_BULLET_VERSION / 100, BT_BULLET_VERSION % 100,
+              sizeof(btScalar) == sizeof(double) ? "double" : "float");
+  compareBullet(agreement);
+#else
+  std::fprintf(stderr,
+               "note: built without Bullet (libbullet-dev, TESSERA_HAVE_BULLET); Bullet row "
+               "skipped\n");
+#endif
 
   auto reg = [](const char* name, auto fn) {
     return benchmark::RegisterBenchmark(name, fn)->Unit(benchmark::kMillisecond);
   };
-  // Each Tessera benchmark followed by its FCL peer.
+  // Each Tessera benchmark followed by its FCL peer (and the boolean one by Bullet too).
   // Builds are timed by the wall clock (Tessera's uses the threads; FCL's one).
   reg("build/armadillo/tessera", [](benchmark::State& s) { bmTesseraBuild(s, 0); })->UseRealTime();
   reg("build/armadillo/tessera_1thread", [](benchmark::State& s) {
@@ -531,6 +735,9 @@ int main(int argc, char** argv) {
   reg("boolean/tessera", bmTesseraBoolean);
 #ifdef TESSERA_HAVE_FCL
   reg("boolean/fcl", bmFclBoolean);
+#endif
+#ifdef TESSERA_HAVE_BULLET
+  reg("boolean/bullet", bmBulletBoolean);
 #endif
   reg("distance/tessera", bmTesseraDistance);
 #ifdef TESSERA_HAVE_FCL
