@@ -701,10 +701,12 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   if (!setup().ok) std::fprintf(stderr, "note: %s\n", setup().error.c_str());
 
+  // TESSERA_NO_COMPARE=1 skips the agreement checks (for profiling one benchmark).
+  const bool check = std::getenv("TESSERA_NO_COMPARE") == nullptr;
   std::map<std::string, std::string> agreement;
 #ifdef TESSERA_HAVE_FCL
   std::printf("peer: FCL %s, fcl::BVHModel<fcl::OBBRSSd>\n", FCL_VERSION);
-  agreement = compare();
+  if (check) agreement = compare();
 #else
   std::fprintf(stderr,
                "note: built without FCL (libfcl-dev, TESSERA_HAVE_FCL); FCL rows skipped\n");
@@ -713,7 +715,7 @@ int main(int argc, char** argv) {
   std::printf("peer: Bullet %d.%02d, btGImpactMeshShape, margin 0, btScalar = %s\n",
               BT_BULLET_VERSION / 100, BT_BULLET_VERSION % 100,
               sizeof(btScalar) == sizeof(double) ? "double" : "float");
-  compareBullet(agreement);
+  if (check) compareBullet(agreement);
 #else
   std::fprintf(stderr,
                "note: built without Bullet (libbullet-dev, TESSERA_HAVE_BULLET); Bullet row "
