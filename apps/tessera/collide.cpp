@@ -1,5 +1,5 @@
 // tessera collide A B — collision queries between two meshes with OBB trees (seed 002 §10:
-// OBB trees and their double recursion; src/tessera/collision/obb_tree.h). A is at the
+// OBB trees and their double recursion; src/tessera/collision/collide.h). A is at the
 // identity; a pose places B by x_world = R(q) · x_B + t with q = (w, x, y, z) normalised.
 //
 //   --pose "qw,qx,qy,qz,tx,ty,tz"   one pose (default: the identity)
@@ -27,8 +27,7 @@
 
 #include "command.h"
 #include "scene_loader.h"
-#include "tessera/collision/obb_tree.h"
-#include "tessera/collision/penetration.h"
+#include "tessera/collision/collide.h"
 #include "tessera/core/parallel.h"
 #include "tessera/core/quat.h"
 
@@ -151,20 +150,30 @@ int run(const CollideOptions& o) {
     trees[k] = std::move(*tree);
   }
   const double build_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  const CollideQuery query = o.mode == "boolean"    ? CollideQuery::kBoolean
+                             : o.mode == "contacts" ? CollideQuery::kContacts
+                             : o.mode == "distance" ? CollideQuery::kDistance
+                                                    : CollideQuery::kPenetration;
   // Each pose's result in its own slot: the output does not depend on the thread count.
   std::vector<double> result(poses.size());
   const auto t1 = Clock::now();
   parallelFor(poses.size(), 16, [&](size_t begin, size_t end) {
     for (size_t i = begin; i < end; ++i) {
-      const Pose& pb = poses[i].pose;
-      if (o.mode == "boolean")
-        result[i] = collide(trees[0], {}, trees[1], pb) ? 1 : 0;
-      else if (o.mode == "contacts")
-        result[i] = double(contacts(trees[0], {}, trees[1], pb).size());
-      else if (o.mode == "penetration")
-        result[i] = penetration(trees[0], {}, trees[1], pb).depth;
-      else
-        result[i] = minimumDistance(trees[0], {}, trees[1], pb).distance;
+      const CollideResult r = collide(trees[0], {}, trees[1], poses[i].pose, {query});
+      switch (query) {
+        case CollideQuery::kBoolean:
+          result[i] = r.colliding ? 1 : 0;
+          break;
+        case CollideQuery::kContacts:
+          result[i] = double(r.pairs.size());
+          break;
+        case CollideQuery::kDistance:
+          result[i] = r.distance.distance;
+          break;
+        case CollideQuery::kPenetration:
+          result[i] = r.penetration.depth;
+          break;
+      }
     }
   });
   const double query_s = std::chrono::duration<double>(Clock::now() - t1).count();
