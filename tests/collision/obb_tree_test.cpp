@@ -235,44 +235,49 @@ TEST(ObbTree, MinimumDistanceEqualsAllPairsMinimum) {
 TEST(ObbTree, BuildIsTheSameOnAnyThreadCount) {
   const TriangleMesh m = *sphere(1.0f, 120, 80);  // 19,040 triangles: above the parallel size
   ASSERT_GE(m.triangleCount(), 4096u);
-  auto build = [&](int threads) {
-    const ThreadLimit limit(threads);
-    return *ObbTree::build(m);
-  };
-  const ObbTree one = build(1), all = build(0);
-  ASSERT_EQ(one.nodes().size(), all.nodes().size());
-  ASSERT_EQ(one.nodes().size(), 2 * m.triangleCount() - 1);
-  for (size_t i = 0; i < one.nodes().size(); ++i) {
-    const ObbTree::Node &x = one.nodes()[i], &y = all.nodes()[i];
-    ASSERT_EQ(std::memcmp(&x.box, &y.box, sizeof x.box), 0) << "node " << i;
-    ASSERT_EQ(x.rect[0], y.rect[0]);
-    ASSERT_EQ(x.rect[1], y.rect[1]);
-    ASSERT_EQ(x.rect_offset[0], y.rect_offset[0]);
-    ASSERT_EQ(x.rect_offset[1], y.rect_offset[1]);
-    ASSERT_EQ(x.first, y.first);
-    ASSERT_EQ(x.count, y.count);
-    ASSERT_EQ(x.child, y.child);
-  }
-  // Every leaf triangle is held by the boxes on its path, and each appears once.
-  std::vector<int> seen(m.triangleCount(), 0);
-  std::vector<std::pair<uint32_t, std::vector<uint32_t>>> stack{{0, {}}};
-  while (!stack.empty()) {
-    auto [index, path] = stack.back();
-    stack.pop_back();
-    const ObbTree::Node& n = all.nodes()[index];
-    path.push_back(index);
-    if (!n.isLeaf()) {
-      stack.push_back({n.child, path});
-      stack.push_back({n.child + 1, path});
-      continue;
+  for (uint32_t leaf : {1u, 3u}) {  // 3: the subtrees' ranges are closed up after the build
+    auto build = [&](int threads) {
+      const ThreadLimit limit(threads);
+      return *ObbTree::build(m, {ObbSplit::kMean, leaf});
+    };
+    const ObbTree one = build(1), all = build(0);
+    ASSERT_EQ(one.nodes().size(), all.nodes().size());
+    if (leaf == 1)
+      ASSERT_EQ(one.nodes().size(), 2 * m.triangleCount() - 1);
+    else
+      ASSERT_LT(one.nodes().size(), m.triangleCount());
+    for (size_t i = 0; i < one.nodes().size(); ++i) {
+      const ObbTree::Node &x = one.nodes()[i], &y = all.nodes()[i];
+      ASSERT_EQ(std::memcmp(&x.box, &y.box, sizeof x.box), 0) << "node " << i;
+      ASSERT_EQ(x.rect[0], y.rect[0]);
+      ASSERT_EQ(x.rect[1], y.rect[1]);
+      ASSERT_EQ(x.rect_offset[0], y.rect_offset[0]);
+      ASSERT_EQ(x.rect_offset[1], y.rect_offset[1]);
+      ASSERT_EQ(x.first, y.first);
+      ASSERT_EQ(x.count, y.count);
+      ASSERT_EQ(x.child, y.child);
     }
-    for (uint32_t i = n.first; i < n.first + n.count; ++i) {
-      ++seen[all.triangleId(i)];
-      for (uint32_t p : path)
-        for (const Vec3d& v : all.triangles()[i].v) ASSERT_TRUE(holds(all.nodes()[p].box, v));
+    // Every leaf triangle is held by the boxes on its path, and each appears once.
+    std::vector<int> seen(m.triangleCount(), 0);
+    std::vector<std::pair<uint32_t, std::vector<uint32_t>>> stack{{0, {}}};
+    while (!stack.empty()) {
+      auto [index, path] = stack.back();
+      stack.pop_back();
+      const ObbTree::Node& n = all.nodes()[index];
+      path.push_back(index);
+      if (!n.isLeaf()) {
+        stack.push_back({n.child, path});
+        stack.push_back({n.child + 1, path});
+        continue;
+      }
+      for (uint32_t i = n.first; i < n.first + n.count; ++i) {
+        ++seen[all.triangleId(i)];
+        for (uint32_t p : path)
+          for (const Vec3d& v : all.triangles()[i].v) ASSERT_TRUE(holds(all.nodes()[p].box, v));
+      }
     }
+    for (int c : seen) ASSERT_EQ(c, 1);
   }
-  for (int c : seen) ASSERT_EQ(c, 1);
 }
 
 TEST(ObbTree, BadMeshesGiveErrors) {

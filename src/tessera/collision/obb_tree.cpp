@@ -68,10 +68,12 @@ struct BuildTask {
   uint32_t index, first, count, depth;
 };
 
-// Builds nodes into its own array, with its own scratch.
+// Builds nodes into the tree's array: a subtree's root in its given slot, its descendants in
+// pairs from `next` on; with its own scratch.
 struct Builder {
   BuildInput& in;
-  std::vector<ObbTree::Node> nodes;
+  ObbTree::Node* nodes;
+  uint32_t next;                     // the slot of the next child pair
   std::vector<Vec3d> points;         // scratch
   std::vector<double> keys, sorted;  // scratch
   std::vector<uint32_t> moved;       // scratch
@@ -153,10 +155,9 @@ struct Builder {
         continue;
       }
       const uint32_t mid = split(box, first, count);
-      const uint32_t child = uint32_t(nodes.size());
+      const uint32_t child = next;
+      next += 2;
       node.child = child;
-      nodes.emplace_back();
-      nodes.emplace_back();
       tasks.push_back({child + 1, mid, first + count - mid, task.depth + 1});
       tasks.push_back({child, first, mid - first, task.depth + 1});
     }
@@ -343,35 +344,54 @@ Expected<ObbTree> ObbTree::build(const TriangleMesh& mesh, const ObbTreeOptions&
     in.centroids[t] = tree.triangles_[t].centroid();
     for (const Vec3d& v : tree.triangles_[t].v) in.moments[t].add(v - origin);
   }
-  // The top kParallelDepth levels in order, then the subtrees below them in parallel, each in
-  // its own array, appended in frontier order: the layout does not depend on the threads.
-  Builder top{in, {}, {}, {}, {}, {}};
-  top.nodes.reserve(2 * n);
-  top.nodes.emplace_back();
+  // The top kParallelDepth levels in order, then the subtrees below them in parallel, straight
+  // into the node array: a subtree of c triangles has at most 2c − 1 nodes (exactly that with
+  // one triangle per leaf), so each gets a fixed range after the top's nodes, in frontier
+  // order, and the layout does not depend on the threads. Ranges left partly unused (leaves of
+  // several triangles) are closed up afterwards.
+  tree.nodes_.resize(2 * n - 1);
+  Builder top{in, tree.nodes_.data(), 1, {}, {}, {}, {}};
   std::vector<BuildTask> frontier;
   top.build({0, 0, uint32_t(n), 0}, n >= kParallelTriangles ? kParallelDepth : UINT32_MAX,
             &frontier);
-  std::vector<std::vector<ObbTree::Node>> subtrees(frontier.size());
-  parallelFor(frontier.size(), 1, [&](size_t begin, size_t end) {
-    for (size_t i = begin; i < end; ++i) {
-      Builder sub{in, {}, {}, {}, {}, {}};
-      sub.nodes.reserve(2 * size_t(frontier[i].count));
-      sub.nodes.emplace_back();
-      sub.build({0, frontier[i].first, frontier[i].count, 0}, 0, nullptr);
-      subtrees[i] = std::move(sub.nodes);
+  std::vector<uint32_t> start(frontier.size()), end(frontier.size());
+  uint32_t cursor = top.next;
+  for (size_t i = 0; i < frontier.size(); ++i) {
+    start[i] = cursor;
+    cursor += 2 * frontier[i].count - 2;
+  }
+  parallelFor(frontier.size(), 1, [&](size_t begin, size_t stop) {
+    for (size_t i = begin; i < stop; ++i) {
+      Builder sub{in, tree.nodes_.data(), start[i], {}, {}, {}, {}};
+      sub.build({frontier[i].index, frontier[i].first, frontier[i].count, 0}, 0, nullptr);
+      end[i] = sub.next;
     }
   });
-  tree.nodes_ = std::move(top.nodes);
-  for (size_t i = 0; i < frontier.size(); ++i) {
-    // The subtree's root takes its slot; the rest follow, child indices shifted.
-    const uint32_t shift = uint32_t(tree.nodes_.size()) - 1;
-    auto placed = [&](ObbTree::Node node) {
-      if (!node.isLeaf()) node.child += shift;
-      return node;
+  uint32_t size = top.next;
+  bool full = true;  // every range used up (always so with one triangle per leaf)
+  for (size_t i = 0; i < frontier.size(); ++i)
+    full = full && end[i] == (i + 1 < frontier.size() ? start[i + 1] : cursor);
+  if (full) {
+    size = frontier.empty() ? top.next : cursor;
+  } else {
+    // Close up the ranges: range i moves down by the slots left unused before it.
+    std::vector<uint32_t> moved_to(frontier.size());
+    size = top.next;
+    for (size_t i = 0; i < frontier.size(); ++i) {
+      moved_to[i] = size;
+      size += end[i] - start[i];
+    }
+    auto relocate = [&](uint32_t c) {
+      const size_t i = size_t(std::upper_bound(start.begin(), start.end(), c) - start.begin());
+      return i == 0 ? c : c - start[i - 1] + moved_to[i - 1];
     };
-    tree.nodes_[frontier[i].index] = placed(subtrees[i][0]);
-    for (size_t k = 1; k < subtrees[i].size(); ++k) tree.nodes_.push_back(placed(subtrees[i][k]));
+    for (size_t i = 0; i < frontier.size(); ++i)
+      std::copy(tree.nodes_.begin() + start[i], tree.nodes_.begin() + end[i],
+                tree.nodes_.begin() + moved_to[i]);
+    for (uint32_t k = 0; k < size; ++k)
+      if (!tree.nodes_[k].isLeaf()) tree.nodes_[k].child = relocate(tree.nodes_[k].child);
   }
+  tree.nodes_.resize(size);
   const std::vector<uint32_t>& order = in.order;
   // Triangles in tree order.
   std::vector<Triangle3d> ordered(n);
