@@ -223,12 +223,19 @@ template <typename Leaf>
 void descend(const ObbTree& a, const ObbTree& b, const Pose& rel, Leaf&& leaf) {
   if (a.empty() || b.empty()) return;
   std::vector<std::pair<uint32_t, uint32_t>> stack{{0, 0}};
+  // b's box placed in a's frame, kept while consecutive pairs share b's node (after a split of
+  // a's node its nearer child comes next with the same b node).
+  uint32_t placed = UINT32_MAX;
+  Obbd box_b;
   while (!stack.empty()) {
     const auto [ia, ib] = stack.back();
     stack.pop_back();
     const ObbTree::Node& na = a.nodes()[ia];
     const ObbTree::Node& nb = b.nodes()[ib];
-    const Obbd box_b = transformed(nb.box, rel);
+    if (ib != placed) {
+      box_b = transformed(nb.box, rel);
+      placed = ib;
+    }
     if (!testIntersection(na.box, box_b)) continue;
     if (na.isLeaf() && nb.isLeaf()) {
       if (leaf(na, nb)) return;
