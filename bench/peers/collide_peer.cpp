@@ -50,13 +50,13 @@
 //                     contacts() returns); contacts/fcl_points is the same with enable_contact
 //                     on (FCL also computes contact points, normal and depth, up to two
 //                     contacts per pair), for reference only
-// Queries single-threaded, CPU time. Before the runs, outside any timing, every query is made once
+// Queries single-threaded, CPU time. After the runs, outside any timing, every query is made once
 // by both libraries and the answers compared: boolean disagreements and the collide fraction, the
 // worst relative distance difference (tolerance 1e-6), the poses whose contact pair sets differ;
 // and Bullet's boolean answer on all 10,000 poses against Tessera's and FCL's (GImpact's
 // triangle test clips each triangle by the other's edge planes in float, so it may differ on
-// poses where the meshes barely touch; reported, not tuned for). After the runs a table of
-// medians and tessera/peer ratios.
+// poses where the meshes barely touch; reported, not tuned for). Then a table of medians and
+// tessera/peer ratios.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -701,27 +701,6 @@ int main(int argc, char** argv) {
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   if (!setup().ok) std::fprintf(stderr, "note: %s\n", setup().error.c_str());
 
-  // TESSERA_NO_COMPARE=1 skips the agreement checks (for profiling one benchmark).
-  const bool check = std::getenv("TESSERA_NO_COMPARE") == nullptr;
-  std::map<std::string, std::string> agreement;
-#ifdef TESSERA_HAVE_FCL
-  std::printf("peer: FCL %s, fcl::BVHModel<fcl::OBBRSSd>\n", FCL_VERSION);
-  if (check) agreement = compare();
-#else
-  std::fprintf(stderr,
-               "note: built without FCL (libfcl-dev, TESSERA_HAVE_FCL); FCL rows skipped\n");
-#endif
-#ifdef TESSERA_HAVE_BULLET
-  std::printf("peer: Bullet %d.%02d, btGImpactMeshShape, margin 0, btScalar = %s\n",
-              BT_BULLET_VERSION / 100, BT_BULLET_VERSION % 100,
-              sizeof(btScalar) == sizeof(double) ? "double" : "float");
-  if (check) compareBullet(agreement);
-#else
-  std::fprintf(stderr,
-               "note: built without Bullet (libbullet-dev, TESSERA_HAVE_BULLET); Bullet row "
-               "skipped\n");
-#endif
-
   auto reg = [](const char* name, auto fn) {
     return benchmark::RegisterBenchmark(name, fn)->Unit(benchmark::kMillisecond);
   };
@@ -752,6 +731,30 @@ int main(int argc, char** argv) {
 #endif
   RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
+  // The agreement pass runs after the timings: Bullet's part of it allocates and frees enough
+  // to leave the allocator in a state that slowed the tree builds timed after it (Tessera's
+  // 41 → 56 ms on two threads, measured here), which a process that only builds trees never
+  // sees. TESSERA_NO_COMPARE=1 skips it (for profiling one benchmark).
+  const bool check = std::getenv("TESSERA_NO_COMPARE") == nullptr;
+  std::map<std::string, std::string> agreement;
+#ifdef TESSERA_HAVE_FCL
+  std::printf("peer: FCL %s, fcl::BVHModel<fcl::OBBRSSd>\n", FCL_VERSION);
+  if (check) agreement = compare();
+#else
+  std::fprintf(stderr,
+               "note: built without FCL (libfcl-dev, TESSERA_HAVE_FCL); FCL rows skipped\n");
+#endif
+#ifdef TESSERA_HAVE_BULLET
+  std::printf("peer: Bullet %d.%02d, btGImpactMeshShape, margin 0, btScalar = %s\n",
+              BT_BULLET_VERSION / 100, BT_BULLET_VERSION % 100,
+              sizeof(btScalar) == sizeof(double) ? "double" : "float");
+  if (check) compareBullet(agreement);
+#else
+  std::fprintf(stderr,
+               "note: built without Bullet (libbullet-dev, TESSERA_HAVE_BULLET); Bullet row "
+               "skipped\n");
+#endif
+
   reporter.printTable(agreement);
   benchmark::Shutdown();
   return 0;
