@@ -14,12 +14,6 @@ namespace {
 template <typename T>
 constexpr T kInf = std::numeric_limits<T>::infinity();
 
-// Finite origin, direction and a non-empty interval with no NaN bound (±∞ bounds are allowed).
-template <typename T>
-bool isUsable(const LinearT<T>& l) {
-  return isFinite(l.origin) && isFinite(l.direction) && l.tmin <= l.tmax;
-}
-
 template <typename T>
 std::optional<LinearHit<T>> wholeInterval(const LinearT<T>& l) {
   return LinearHit<T>{l.tmin, l.tmax};
@@ -53,7 +47,7 @@ T planeValueAt(T s0, T nd, T t) {
 template <typename T>
 PlaneLine<T> planeDecision(const LinearT<T>& l, const PlaneT<T>& p) {
   PlaneLine<T> r{dot(p.normal, l.origin) - p.d, dot(p.normal, l.direction), false};
-  if (!isUsable(l) || !p.isValid() || !std::isfinite(r.s0) || !std::isfinite(r.nd)) return r;
+  if (!l.isUsable() || !p.isValid() || !std::isfinite(r.s0) || !std::isfinite(r.nd)) return r;
   const T a = planeValueAt(r.s0, r.nd, l.tmin), b = planeValueAt(r.s0, r.nd, l.tmax);
   r.hit = !((a > 0 && b > 0) || (a < 0 && b < 0));
   return r;
@@ -75,7 +69,7 @@ struct SphereApproach {
 template <typename T>
 SphereApproach<T> sphereDecision(const LinearT<T>& l, const SphereT<T>& s) {
   SphereApproach<T> r{l.origin - s.center, dot(l.direction, l.direction), 0, 0, false};
-  if (!isUsable(l) || !(s.radius >= 0)) return r;
+  if (!l.isUsable() || !(s.radius >= 0)) return r;
   if (r.a == 0) {
     r.hit = lengthSquared(r.delta) <= s.radius * s.radius;
     return r;
@@ -133,7 +127,7 @@ struct TriangleSetup {
 template <typename T>
 TriangleSetup<T> triangleDecision(const LinearT<T>& l, const TriangleT<T>& tri) {
   TriangleSetup<T> r{0, 0, 0, 0, 0, false};
-  if (!isUsable(l)) return r;
+  if (!l.isUsable()) return r;
   const Vec3<T>& d = l.direction;
   const T ax_ = std::abs(d.x), ay_ = std::abs(d.y), az_ = std::abs(d.z);
   int kz = ax_ >= ay_ ? (ax_ >= az_ ? 0 : 2) : (ay_ >= az_ ? 1 : 2);
@@ -369,7 +363,7 @@ bool testIntersection(const LinearT<T>& l, const AabbT<T>& b) {
 }
 template <typename T>
 std::optional<LinearHit<T>> findIntersection(const LinearT<T>& l, const AabbT<T>& b) {
-  if (!isUsable(l)) return std::nullopt;
+  if (!l.isUsable()) return std::nullopt;
   return clipSlabs(l.origin, l.direction, b.min, b.max, l.tmin, l.tmax);
 }
 
@@ -379,7 +373,7 @@ bool testIntersection(const LinearT<T>& l, const ObbT<T>& b) {
 }
 template <typename T>
 std::optional<LinearHit<T>> findIntersection(const LinearT<T>& l, const ObbT<T>& b) {
-  if (!isUsable(l)) return std::nullopt;
+  if (!l.isUsable()) return std::nullopt;
   const Vec3<T> o = b.toLocal(l.origin);
   const Vec3<T> d{dot(b.axis[0], l.direction), dot(b.axis[1], l.direction),
                   dot(b.axis[2], l.direction)};
@@ -398,7 +392,7 @@ bool testIntersection(const LinearT<T>& l, const CapsuleT<T>& c) {
 }
 template <typename T>
 std::optional<LinearHit<T>> findIntersection(const LinearT<T>& l, const CapsuleT<T>& c) {
-  if (!isUsable(l) || !(c.radius >= 0) || !isFinite(c.segment.p0) || !isFinite(c.segment.p1))
+  if (!l.isUsable() || !(c.radius >= 0) || !isFinite(c.segment.p0) || !isFinite(c.segment.p1))
     return std::nullopt;
   const T r2 = c.radius * c.radius;
   if (lengthSquared(l.direction) == 0) {
@@ -456,7 +450,7 @@ bool testIntersection(const LinearT<T>& l, const ConvexPolyhedronT<T>& c) {
 }
 template <typename T>
 std::optional<LinearHit<T>> findIntersection(const LinearT<T>& l, const ConvexPolyhedronT<T>& c) {
-  if (!isUsable(l) || c.planes.empty()) return std::nullopt;
+  if (!l.isUsable() || c.planes.empty()) return std::nullopt;
   T t0 = l.tmin, t1 = l.tmax;
   for (const PlaneT<T>& p : c.planes) {
     const T s0 = dot(p.normal, l.origin) - p.d, nd = dot(p.normal, l.direction);

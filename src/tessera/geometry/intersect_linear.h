@@ -61,6 +61,9 @@ struct LinearT {
   T tmin = -std::numeric_limits<T>::infinity();
   T tmax = std::numeric_limits<T>::infinity();
   Vec3<T> at(T t) const { return origin + direction * t; }
+  // Finite origin and direction and a non-empty interval with no NaN bound (±∞ bounds are
+  // allowed): what every query needs before it answers anything but "no".
+  bool isUsable() const { return isFinite(origin) && isFinite(direction) && tmin <= tmax; }
 };
 
 template <typename T>

@@ -25,10 +25,10 @@ namespace {
 template <typename T>
 constexpr T kInf = std::numeric_limits<T>::infinity();
 
+// A usable component (LinearT::isUsable) with a direction to follow.
 template <typename T>
-bool isUsable(const LinearT<T>& l) {
-  return isFinite(l.origin) && isFinite(l.direction) && l.tmin <= l.tmax &&
-         lengthSquared(l.direction) > T(0);
+bool isUsableWithDirection(const LinearT<T>& l) {
+  return l.isUsable() && lengthSquared(l.direction) > T(0);
 }
 
 // The chord of a convex solid on the line: [max(side0, slab0), min(side1, slab1)].
@@ -105,7 +105,8 @@ int quadraticRoots(double a, double b, double c, double roots[2]) {
 // length is of the order of that rounding.
 std::optional<SurfaceHit<double>> cylinderHit(const LinearT<double>& l, const Cylinderd& c) {
   using T = double;  // the core precision; see the file comment
-  if (!isUsable(l) || !(c.radius >= 0 && c.height >= 0) || !isFinite(c.center) || !isFinite(c.axis))
+  if (!isUsableWithDirection(l) || !(c.radius >= 0 && c.height >= 0) || !isFinite(c.center) ||
+      !isFinite(c.axis))
     return std::nullopt;
   const Vec3<T> a = normalize(c.axis);
   if (!(lengthSquared(a) > 0)) return std::nullopt;
@@ -156,7 +157,8 @@ std::optional<SurfaceHit<double>> cylinderHit(const LinearT<double>& l, const Cy
 // base. The roots use the q/A, C/q pair, which keeps the near root accurate as A → 0.
 std::optional<SurfaceHit<double>> coneHit(const LinearT<double>& l, const Coned& c) {
   using T = double;  // the core precision; see the file comment
-  if (!isUsable(l) || !(c.height > 0 && c.radius >= 0) || !isFinite(c.apex) || !isFinite(c.axis))
+  if (!isUsableWithDirection(l) || !(c.height > 0 && c.radius >= 0) || !isFinite(c.apex) ||
+      !isFinite(c.axis))
     return std::nullopt;
   const Vec3<T> a = normalize(c.axis);
   if (!(lengthSquared(a) > 0)) return std::nullopt;
@@ -232,8 +234,9 @@ std::optional<SurfaceHit<double>> coneHit(const LinearT<double>& l, const Coned&
 // function (distance to the centre circle − r) within its piece.
 std::optional<SurfaceHit<double>> torusHit(const LinearT<double>& l, const Torusd& tor) {
   using W = double;
-  if (!isUsable(l) || !(tor.majorRadius > 0 && tor.minorRadius >= 0) || !isFinite(tor.center) ||
-      !isFinite(tor.axis) || !std::isfinite(tor.majorRadius) || !std::isfinite(tor.minorRadius))
+  if (!isUsableWithDirection(l) || !(tor.majorRadius > 0 && tor.minorRadius >= 0) ||
+      !isFinite(tor.center) || !isFinite(tor.axis) || !std::isfinite(tor.majorRadius) ||
+      !std::isfinite(tor.minorRadius))
     return std::nullopt;
   constexpr W kEps = std::numeric_limits<W>::epsilon();
   const Vec3<W>& d = l.direction;
