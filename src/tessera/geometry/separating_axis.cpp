@@ -291,13 +291,18 @@ std::optional<SegmentT<T>> findIntersection(const TriangleT<T>& a, const Triangl
                                             bool* coplanar) {
   if (coplanar) *coplanar = false;
   if (!testIntersection(a, b)) return std::nullopt;
+  // The plane comes from the better-conditioned triangle (the larger height over its longest
+  // edge): a sliver's normal is the cross product of nearly parallel edges, and clipping by
+  // its plane could give points off both triangles.
+  auto flatness = [](const TriangleT<T>& t) {
+    const T l =
+        std::max({lengthSquared(edge(t, 0)), lengthSquared(edge(t, 1)), lengthSquared(edge(t, 2))});
+    return l > T(0) ? lengthSquared(t.normalTimesTwiceArea()) / (l * l) : T(0);
+  };
   const TriangleT<T>* p = &a;
   const TriangleT<T>* q = &b;
-  Vec3<T> nq = b.normalTimesTwiceArea();
-  if (lengthSquared(nq) == T(0)) {
-    std::swap(p, q);
-    nq = a.normalTimesTwiceArea();
-  }
+  if (flatness(a) > flatness(b)) std::swap(p, q);
+  const Vec3<T> nq = q->normalTimesTwiceArea();
   if (lengthSquared(nq) == T(0)) {  // both degenerate: not supported, reported as coplanar
     if (coplanar) *coplanar = true;
     return std::nullopt;

@@ -116,7 +116,9 @@ bool testIntersection(const TriangleT<T>& a, const TriangleT<T>& b);
 // prism, the half-spaces (n_b × f_j)·(x − f_j0) ≤ 0. The ends are on a (interpolated along its
 // edges), inside b's prism, and on b's plane up to the rounding of the distances. When the test
 // says "touching" but the clip is empty by rounding, the nearest parameter is returned (a point
-// within rounding of both). If b is degenerate and a is not, the roles are swapped.
+// within rounding of both). The roles of a and b are swapped when a is the better-conditioned
+// triangle (larger height over its longest edge; a degenerate one has none), so that the plane
+// never comes from a sliver when the other triangle has a sound one.
 template <typename T>
 std::optional<SegmentT<T>> findIntersection(const TriangleT<T>& a, const TriangleT<T>& b,
                                             bool* coplanar = nullptr);
