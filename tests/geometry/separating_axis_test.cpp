@@ -27,6 +27,8 @@
 #include <random>
 #include <vector>
 
+#include "tessera/geometry/distance.h"
+
 namespace tessera {
 namespace {
 
@@ -608,6 +610,34 @@ TEST(SeparatingAxis, TriangleTriangleNearContactAgreesOutsideTheBand) {
 }
 
 // ---------------------------------------------------------------- triangle–OBB
+
+// A sliver (height 1e-9 of its length) crossing a sound triangle, in either argument order:
+// the segment's ends lie on both triangles. Taken from the sliver's plane, whose normal is the
+// cross product of nearly parallel edges, they could land far off the sound triangle.
+TEST(SeparatingAxis, TriangleTriangleSegmentWithASliverLiesOnBoth) {
+  std::mt19937_64 rng(41);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int found = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const Triangle3d sound{{{u(rng), u(rng), -0.1}, {u(rng), u(rng), 0.1}, {u(rng), u(rng), 0}}};
+    // A long thin sliver through the middle of the sound one, steeply across its plane.
+    const Vec3d mid = sound.centroid();
+    const Vec3d dir = normalize(Vec3d{u(rng), u(rng), 3 + u(rng)});
+    const Vec3d side = normalize(cross(dir, Vec3d{u(rng), u(rng), u(rng)}));
+    const Triangle3d sliver{{mid - dir, mid + dir, mid + dir * 0.3 + side * 1e-9}};
+    for (int order = 0; order < 2; ++order) {
+      const auto seg =
+          order == 0 ? findIntersection(sound, sliver) : findIntersection(sliver, sound);
+      if (!seg) continue;
+      ++found;
+      for (const Vec3d& e : {seg->p0, seg->p1}) {
+        EXPECT_LT(distance(e, sound).distance, 1e-9) << "trial " << trial;
+        EXPECT_LT(distance(e, sliver).distance, 1e-9) << "trial " << trial;
+      }
+    }
+  }
+  EXPECT_GT(found, 1000);
+}
 
 TEST(SeparatingAxis, TriangleObbHandMadeCases) {
   const Obbd b = box({0, 0, 0}, {1, 1, 1});
