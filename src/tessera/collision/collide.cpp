@@ -19,8 +19,8 @@ CollideResult collide(const ObbTree& a, const Pose& pose_a, const ObbTree& b, co
       r.colliding = r.distance.distance == 0;
       break;
     case CollideQuery::kPenetration:
-      r.colliding = collide(a, pose_a, b, pose_b);
       r.penetration = penetration(a, pose_a, b, pose_b);
+      r.colliding = r.penetration.colliding;
       break;
   }
   return r;

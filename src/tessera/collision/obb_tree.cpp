@@ -199,23 +199,10 @@ struct Builder {
   }
 };
 
-Obbd transformed(const Obbd& b, const Pose& p) {
-  Obbd o = b;
-  o.center = p.rotation * b.center + p.translation;
-  for (int i = 0; i < 3; ++i) o.axis[i] = p.rotation * b.axis[i];
-  return o;
-}
-
 Triangle3d transformed(const Triangle3d& t, const Pose& p) {
   Triangle3d o;
-  for (int i = 0; i < 3; ++i) o.v[i] = p.rotation * t.v[i] + p.translation;
+  for (int i = 0; i < 3; ++i) o.v[i] = p.apply(t.v[i]);
   return o;
-}
-
-// b's pose relative to a's frame: x_a = Ra^T (Rb x + tb − ta).
-Pose relative(const Pose& pa, const Pose& pb) {
-  const Mat3<double> rt = transpose(pa.rotation);
-  return {rt * pb.rotation, rt * (pb.translation - pa.translation)};
 }
 
 // The double recursion: visits pairs (node of a, node of b) whose boxes overlap, descending
@@ -257,8 +244,7 @@ void descend(const ObbTree& a, const ObbTree& b, const Pose& rel, Leaf&& leaf) {
     } else {
       const uint32_t c = nb.child;
       auto distance2 = [&](uint32_t k) {
-        return lengthSquared(rel.rotation * b.nodes()[k].box.center + rel.translation -
-                             na.box.center);
+        return lengthSquared(rel.apply(b.nodes()[k].box.center) - na.box.center);
       };
       const bool near_first = distance2(c) <= distance2(c + 1);
       stack.emplace_back(ia, near_first ? c + 1 : c);
@@ -320,6 +306,18 @@ double planeGap(const Triangle3d& a, const Triangle3d& b) {
 }
 
 }  // namespace
+
+Pose relative(const Pose& pa, const Pose& pb) {
+  const Mat3<double> rt = transpose(pa.rotation);
+  return {rt * pb.rotation, rt * (pb.translation - pa.translation)};
+}
+
+Obbd transformed(const Obbd& box, const Pose& p) {
+  Obbd o = box;
+  o.center = p.apply(box.center);
+  for (int i = 0; i < 3; ++i) o.axis[i] = p.rotation * box.axis[i];
+  return o;
+}
 
 Expected<ObbTree> ObbTree::build(const TriangleMesh& mesh, const ObbTreeOptions& options) {
   if (options.leaf_triangles == 0) return Status::errorf("OBB tree: leaf_triangles must be ≥ 1");
@@ -520,8 +518,8 @@ TreeDistance minimumDistance(const ObbTree& a, const Pose& pa, const ObbTree& b,
     item = queue.top();
     queue.pop();
   }
-  best.point_a = pa.rotation * wa + pa.translation;
-  best.point_b = pa.rotation * wb + pa.translation;
+  best.point_a = pa.apply(wa);
+  best.point_b = pa.apply(wb);
   return best;
 }
 

@@ -39,7 +39,19 @@ struct ObbTreeOptions {
 struct Pose {
   Mat3<double> rotation = Mat3<double>::identity();
   Vec3d translation{0, 0, 0};
+
+  Vec3d apply(const Vec3d& x) const { return rotation * x + translation; }
+  Pose inverse() const {
+    const Mat3<double> rt = transpose(rotation);
+    return {rt, rt * -translation};
+  }
 };
+
+// b's pose in a's frame: x_a = relative(pa, pb).apply(x_b) = Raᵀ (Rb x_b + tb − ta).
+Pose relative(const Pose& pa, const Pose& pb);
+
+// A box placed by a pose.
+Obbd transformed(const Obbd& box, const Pose& p);
 
 class ObbTree {
  public:

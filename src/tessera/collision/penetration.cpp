@@ -34,10 +34,6 @@ uint32_t crossings(const ObbTree& tree, const Vec3d& p, const Vec3d& d) {
   return count;
 }
 
-Vec3d placed(const Pose& p, const Vec3d& x) {
-  return p.rotation * x + p.translation;
-}
-
 // The vertices of `from` (in its frame) that lie in leaves whose boxes meet `region` (a box in
 // from's frame), without repeats.
 std::vector<Vec3d> verticesNear(const ObbTree& from, const Obbd& region) {
@@ -71,18 +67,15 @@ std::vector<Vec3d> verticesNear(const ObbTree& from, const Obbd& region) {
 void deepest(const ObbTree& from, const ObbTree& into, const Pose& rel, bool from_is_a,
              Penetration& best, const Pose& into_pose) {
   // into's root box in from's frame.
-  const Pose inv{transpose(rel.rotation), transpose(rel.rotation) * -rel.translation};
-  Obbd region = into.nodes()[0].box;
-  region.center = placed(inv, region.center);
-  for (int i = 0; i < 3; ++i) region.axis[i] = inv.rotation * region.axis[i];
+  const Obbd region = transformed(into.nodes()[0].box, rel.inverse());
   for (const Vec3d& v : verticesNear(from, region)) {
-    const Vec3d q = placed(rel, v);
+    const Vec3d q = rel.apply(v);
     if (!containsPoint(into, q)) continue;
     const PointDistance d = closestPoint(into, q);
     if (d.distance > best.depth) {
       best.depth = d.distance;
-      best.point = placed(into_pose, q);
-      best.surface = placed(into_pose, d.closest);
+      best.point = into_pose.apply(q);
+      best.surface = into_pose.apply(d.closest);
       best.a_inside_b = from_is_a;
     }
   }
@@ -141,14 +134,13 @@ PointDistance closestPoint(const ObbTree& tree, const Vec3d& p) {
 Penetration penetration(const ObbTree& a, const Pose& pa, const ObbTree& b, const Pose& pb) {
   Penetration best;
   if (a.empty() || b.empty()) return best;
-  // a's frame to b's: x_b = Rbᵀ (Ra x + ta − tb); and back.
-  const Mat3<double> rbt = transpose(pb.rotation), rat = transpose(pa.rotation);
-  const Pose a_to_b{rbt * pa.rotation, rbt * (pa.translation - pb.translation)};
-  const Pose b_to_a{rat * pb.rotation, rat * (pb.translation - pa.translation)};
+  // a's frame to b's, and back.
+  const Pose a_to_b = relative(pb, pa), b_to_a = relative(pa, pb);
   // Surfaces apart: either one mesh holds the other (then it holds any one vertex of it) or
   // no vertex is inside.
-  if (!collide(a, pa, b, pb) && !containsPoint(b, placed(a_to_b, a.triangles()[0].v[0])) &&
-      !containsPoint(a, placed(b_to_a, b.triangles()[0].v[0])))
+  best.colliding = collide(a, pa, b, pb);
+  if (!best.colliding && !containsPoint(b, a_to_b.apply(a.triangles()[0].v[0])) &&
+      !containsPoint(a, b_to_a.apply(b.triangles()[0].v[0])))
     return best;
   deepest(a, b, a_to_b, true, best, pb);
   deepest(b, a, b_to_a, false, best, pa);

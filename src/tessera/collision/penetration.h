@@ -36,6 +36,7 @@ struct Penetration {
   double depth = 0;          // 0: no vertex of either mesh is inside the other
   Vec3d point{}, surface{};  // world: the deepest vertex, its closest point on the other mesh
   bool a_inside_b = false;   // the vertex is a's, inside b (else b's inside a)
+  bool colliding = false;    // the surfaces touch (collide() of obb_tree.h)
 };
 
 // The vertex penetration estimate above, for meshes a and b at their poses.
