@@ -25,6 +25,8 @@
 #include <random>
 #include <vector>
 
+#include "reference_shapes.h"
+
 namespace tessera {
 namespace {
 
@@ -138,18 +140,8 @@ Vec3d gradient(F&& f, const Vec3d& p) {
           (f(p + Vec3d{0, 0, h}) - f(p - Vec3d{0, 0, h})) / (2 * h)};
 }
 
-template <typename T, typename Obj>
-auto findVia(int kind, const Vec3<T>& o, const Vec3<T>& d, const Obj& obj) {
-  if (kind == 0) return findIntersection(LineT<T>{o, d}, obj);
-  if (kind == 1) return findIntersection(RayT<T>{o, d}, obj);
-  return findIntersection(SegmentT<T>{o, o + d}, obj);
-}
-template <typename T, typename Obj>
-bool testVia(int kind, const Vec3<T>& o, const Vec3<T>& d, const Obj& obj) {
-  if (kind == 0) return testIntersection(LineT<T>{o, d}, obj);
-  if (kind == 1) return testIntersection(RayT<T>{o, d}, obj);
-  return testIntersection(SegmentT<T>{o, o + d}, obj);
-}
+using reference::findVia;
+using reference::testVia;
 template <typename T>
 LinearT<T> linearVia(int kind, const Vec3<T>& o, const Vec3<T>& d) {
   if (kind == 0) return toLinear(LineT<T>{o, d});

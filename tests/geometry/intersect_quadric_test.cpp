@@ -462,18 +462,8 @@ struct Stats {
   double maxPosError = 0;
 };
 
-template <typename T, typename Obj>
-std::optional<SurfaceHit<T>> findVia(int kind, const Vec3<T>& o, const Vec3<T>& d, const Obj& obj) {
-  if (kind == 0) return findIntersection(LineT<T>{o, d}, obj);
-  if (kind == 1) return findIntersection(RayT<T>{o, d}, obj);
-  return findIntersection(SegmentT<T>{o, o + d}, obj);
-}
-template <typename T, typename Obj>
-bool testVia(int kind, const Vec3<T>& o, const Vec3<T>& d, const Obj& obj) {
-  if (kind == 0) return testIntersection(LineT<T>{o, d}, obj);
-  if (kind == 1) return testIntersection(RayT<T>{o, d}, obj);
-  return testIntersection(SegmentT<T>{o, o + d}, obj);
-}
+using reference::findVia;
+using reference::testVia;
 
 template <typename T, typename MakeRef>
 Stats runQuadric(uint64_t seed, int cases, MakeRef makeRef) {

@@ -219,4 +219,19 @@ double segmentDistance(const SegmentT<double>& s, PointDistance&& pd, double* ar
   return minimizeConvex([&](double u) { return pd(s.at(u)); }, argmin);
 }
 
+// The find and test queries of a linear component given by kind (0 line o + t·d, 1 ray from
+// o along d, 2 segment o → o + d) against obj.
+template <typename T, typename Obj>
+auto findVia(int kind, const Vec3<T>& o, const Vec3<T>& d, const Obj& obj) {
+  if (kind == 0) return findIntersection(LineT<T>{o, d}, obj);
+  if (kind == 1) return findIntersection(RayT<T>{o, d}, obj);
+  return findIntersection(SegmentT<T>{o, o + d}, obj);
+}
+template <typename T, typename Obj>
+bool testVia(int kind, const Vec3<T>& o, const Vec3<T>& d, const Obj& obj) {
+  if (kind == 0) return testIntersection(LineT<T>{o, d}, obj);
+  if (kind == 1) return testIntersection(RayT<T>{o, d}, obj);
+  return testIntersection(SegmentT<T>{o, o + d}, obj);
+}
+
 }  // namespace tessera::reference
