@@ -1,0 +1,56 @@
+// Continuous level of detail from collapse records — seed 002 §19 "Dynamic change in LOD":
+// decrease LOD by one collapse = the triangle quantity drops to the record's TQuantity and the
+// record's index slots take VKeep; increase = the slots get VThrow back and the quantity grows.
+// Both cost O(slots touched), so moving k levels costs O(indices those k collapses touched),
+// and the triangles to draw are always the prefix [0, 3·triangleCount()) of indices().
+//
+// One ClodMesh per instance (it owns its index and position arrays); the CollapseSequence it
+// reads is shared and immutable. Chosen by error: the records' errors are a running maximum,
+// so "the most collapses whose error ≤ e" is a binary search, and a screen-space error in
+// pixels becomes an object-space one through the distance and the projection.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <span>
+
+#include "tessera/lod/decimate.h"
+
+namespace tessera {
+
+class ClodMesh {
+ public:
+  explicit ClodMesh(std::shared_ptr<const CollapseSequence> sequence);
+
+  size_t maxCollapses() const { return seq_->records.size(); }
+  size_t collapses() const { return collapses_; }
+  // Moves to `count` collapses applied (clamped to maxCollapses()).
+  void setCollapses(size_t count);
+
+  size_t triangleCount() const;
+  size_t vertexCount() const;
+  // The current level: indices()[0, 3·triangleCount()) over positions()[0, vertexCount()).
+  std::span<const uint32_t> indices() const { return {indices_.data(), 3 * triangleCount()}; }
+  std::span<const Vec3f> positions() const { return {positions_.data(), vertexCount()}; }
+  // The object-space error of the current level (0 at full detail).
+  double error() const;
+
+  // The most collapses whose error is ≤ max_error (object units).
+  size_t collapsesForError(double max_error) const;
+  // The most collapses whose error, seen at `distance` from the eye with a perspective of
+  // vertical field of view fovy_radians on an image image_height pixels tall, covers at most
+  // `pixels` pixels.
+  size_t collapsesForScreenError(double pixels, double distance, double fovy_radians,
+                                 int image_height) const;
+
+  // The current level as a compact mesh (unreferenced vertices dropped).
+  TriangleMesh toMesh() const;
+
+ private:
+  std::shared_ptr<const CollapseSequence> seq_;
+  std::vector<uint32_t> indices_;
+  std::vector<Vec3f> positions_;
+  size_t collapses_ = 0;
+};
+
+}  // namespace tessera
