@@ -79,7 +79,7 @@ target_link_libraries(tessera_mesh PRIVATE tinyobjloader::tinyobjloader TinyGLTF
                       nlohmann_json::nlohmann_json)
 target_include_directories(tessera_mesh PRIVATE ${STB_INCLUDE_DIR})
 tessera_module(lod DEPS core geometry mesh)
-tessera_module(scene DEPS core geometry mesh)
+tessera_module(scene DEPS core geometry mesh lod)
 target_link_libraries(tessera_scene PRIVATE nlohmann_json::nlohmann_json)
 tessera_module(visibility DEPS core geometry mesh scene)
 tessera_module(raster DEPS core geometry mesh scene LIBS hwy::hwy)

@@ -35,5 +35,6 @@ Action addBench(CLI::App& app);
 Action addRender(CLI::App& app);
 Action addDraw2d(CLI::App& app);
 Action addCollide(CLI::App& app);
+Action addSimplify(CLI::App& app);
 
 }  // namespace tessera::cli

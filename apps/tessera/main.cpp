@@ -41,6 +41,7 @@ int main(int argc, char** argv) {
   add(addRender);
   add(addDraw2d);
   add(addCollide);
+  add(addSimplify);
 
   try {
     app.parse(argc, argv);

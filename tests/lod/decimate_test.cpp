@@ -14,6 +14,7 @@
 #include "tessera/lod/clod_mesh.h"
 #include "tessera/lod/decimate.h"
 #include "tessera/lod/detail/edge_heap.h"
+#include "tessera/lod/mesh_distance.h"
 #include "tessera/mesh/generators.h"
 #include "tessera/mesh/io/mesh_io.h"
 #include "tessera/mesh/topology.h"
@@ -272,6 +273,41 @@ TEST(Decimate, ErrorBoundStopsEarly) {
   EXPECT_LT(b->mesh.triangleCount(), in.triangleCount());
 }
 
+// The bound is on the measured Hausdorff distance: checked here with a different sampling seed
+// at four times the density, allowing the default density's own resolution.
+TEST(Decimate, HonoursTheErrorBoundAsHausdorffDistance) {
+  struct Input {
+    std::string name;
+    TriangleMesh mesh;
+    double bound;
+  };
+  std::vector<Input> inputs = {{"noisy torus", noisyTorus(4), 0.08}};
+  bool ok = false;
+  TriangleMesh fandisk = loadOrSkip("fandisk.off", ok);
+  if (ok) inputs.push_back({"fandisk", fandisk, 0.004});
+  for (const Input& in : inputs) {
+    DecimateOptions o;
+    o.max_error = in.bound;
+    auto r = decimate(in.mesh, o);
+    ASSERT_TRUE(r) << r.status().message();
+    EXPECT_LT(r->mesh.triangleCount(), in.mesh.triangleCount() / 4) << in.name;
+    MeshDistanceOptions dense;
+    dense.relative_spacing = 0.001;
+    dense.seed = 99;
+    auto d = meshDistance(in.mesh, r->mesh, dense);
+    auto coarse = meshDistance(in.mesh, r->mesh);
+    ASSERT_TRUE(d && coarse);
+    double resolution = std::max(coarse->a_to_b.error_bound, coarse->b_to_a.error_bound);
+    EXPECT_LE(coarse->hausdorff, in.bound) << in.name;
+    EXPECT_LE(d->hausdorff, in.bound + resolution) << in.name;
+    // Without the Hausdorff bound the quadric error alone stops later, and strays farther.
+    o.hausdorff_bound = false;
+    auto q = decimate(in.mesh, o);
+    ASSERT_TRUE(q);
+    EXPECT_LE(q->mesh.triangleCount(), r->mesh.triangleCount()) << in.name;
+  }
+}
+
 TEST(Decimate, SameOutputEveryRun) {
   TriangleMesh in = noisyTorus(11);
   DecimateOptions o;
@@ -417,6 +453,29 @@ TEST(ClodMesh, LevelEqualsDirectDecimation) {
             triangles(direct->mesh.indices, direct->mesh.positions));
   // Every live index is below the vertex count: the prefix of the vertex array suffices.
   for (uint32_t v : lod.indices()) EXPECT_LT(v, lod.vertexCount());
+}
+
+// After measureClodErrors a level's error is at least its measured Hausdorff distance (up to
+// the coarser sampling it was measured with), so a screen-space choice keeps its promise.
+TEST(ClodMesh, MeasuredErrorsBoundTheLevels) {
+  TriangleMesh in = noisyTorus(12);
+  CollapseSequence seq = sequenceOf(in, 30);
+  std::vector<float> quadric;
+  for (const CollapseRecord& r : seq.records) quadric.push_back(r.error);
+  ASSERT_TRUE(measureClodErrors(in, seq));
+  auto shared = std::make_shared<const CollapseSequence>(seq);
+  ClodMesh lod(shared);
+  for (size_t c = 1; c < seq.records.size(); ++c)
+    ASSERT_GE(seq.records[c].error, seq.records[c - 1].error);
+  for (size_t k : {size_t(10), seq.records.size() / 3, seq.records.size() / 2,
+                   seq.records.size() - 5, seq.records.size()}) {
+    lod.setCollapses(k);
+    auto d = meshDistance(in, lod.toMesh());
+    ASSERT_TRUE(d);
+    double resolution = std::max(d->a_to_b.error_bound, d->b_to_a.error_bound);
+    EXPECT_GE(seq.records[k - 1].error + resolution, d->hausdorff) << "level " << k;
+    EXPECT_GE(seq.records[k - 1].error, quadric[k - 1]);
+  }
 }
 
 TEST(ClodMesh, ChoosesTheLevelByError) {

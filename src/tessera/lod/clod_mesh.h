@@ -18,6 +18,16 @@
 
 namespace tessera {
 
+// The records' errors as measured distances. decimate() records each collapse's quadric error
+// (an RMS distance to planes, typically 2–5× below the Hausdorff distance of the level), which
+// orders levels but would let a screen-space test pick levels that stray more pixels than
+// asked. This measures the Hausdorff distance between `input` (the mesh the sequence was made
+// from) and the levels at 2, 4, 8, … collapses and the last one (mesh_distance.h at
+// relative_spacing 0.01), and sets every record's error to the measure of the first measured
+// level at or past it, kept non-decreasing: an upper envelope wherever the distance grows
+// with the collapse count. O(log collapses) measures.
+Status measureClodErrors(const TriangleMesh& input, CollapseSequence& sequence);
+
 class ClodMesh {
  public:
   explicit ClodMesh(std::shared_ptr<const CollapseSequence> sequence);
@@ -30,8 +40,11 @@ class ClodMesh {
   size_t triangleCount() const;
   size_t vertexCount() const;
   // The current level: indices()[0, 3·triangleCount()) over positions()[0, vertexCount()).
-  std::span<const uint32_t> indices() const { return {indices_.data(), 3 * triangleCount()}; }
-  std::span<const Vec3f> positions() const { return {positions_.data(), vertexCount()}; }
+  std::span<const uint32_t> indices() const { return {mesh_.indices.data(), 3 * triangleCount()}; }
+  std::span<const Vec3f> positions() const { return {mesh_.positions.data(), vertexCount()}; }
+  // The arrays whole, for a renderer: draw the first triangleCount() triangles. Normals are
+  // the full-detail vertex normals (a kept vertex keeps its own).
+  const TriangleMesh& mesh() const { return mesh_; }
   // The object-space error of the current level (0 at full detail).
   double error() const;
 
@@ -48,8 +61,7 @@ class ClodMesh {
 
  private:
   std::shared_ptr<const CollapseSequence> seq_;
-  std::vector<uint32_t> indices_;
-  std::vector<Vec3f> positions_;
+  TriangleMesh mesh_;
   size_t collapses_ = 0;
 };
 

@@ -6,7 +6,10 @@
 #include <cmath>
 
 #include "tessera/core/parallel.h"
+#include "tessera/lod/clod_mesh.h"
 #include "tessera/lod/detail/edge_heap.h"
+#include "tessera/lod/mesh_distance.h"
+#include "tessera/mesh/normals.h"
 
 namespace tessera {
 namespace {
@@ -38,9 +41,17 @@ struct Quadric {
     double az = xz * p.x + yz * p.y + zz * p.z;
     return p.x * ax + p.y * ay + p.z * az + 2 * (bx * p.x + by * p.y + bz * p.z) + c;
   }
-  // The mean squared plane distance at p (the quantity the error bound and the heap use).
+  // The mean squared plane distance at p: the error of a collapse, squared.
   double meanError(const Vec3d& p) const {
     return weight > 0 ? std::max(0.0, eval(p)) / weight : std::max(0.0, eval(p));
+  }
+  // The heap's weight: Q(p)/√(area). Garland's plain sum Q(p) grows with the area merged, so
+  // a small feature far from its planes (a thin limb) is cheap and goes early; the mean Q/area
+  // ignores area, so big smooth regions and small sharp ones cost alike. Between the two, the
+  // square root measured best on the meshes (Hausdorff distance at 50/10/1%: below
+  // meshoptimizer's in 13 of 15 cases, against 10 for the mean and fewer for the sum).
+  double weightKey(const Vec3d& p) const {
+    return weight > 0 ? std::max(0.0, eval(p)) / std::sqrt(weight) : std::max(0.0, eval(p));
   }
 };
 
@@ -161,6 +172,11 @@ class Decimator {
       vflags_[edge_[e].v[0]] |= kVertexHasBlocked, vflags_[edge_[e].v[1]] |= kVertexHasBlocked;
     heap_.update(e, kBlockedKey);
   }
+  // sqrt(meanError) at the target, from the key: Q/W = key/√W.
+  double collapseError(uint32_t e) const {
+    double w = quadric_[edge_[e].v[0]].weight + quadric_[edge_[e].v[1]].weight;
+    return std::sqrt(w > 0 ? double(edge_[e].cost) / std::sqrt(w) : double(edge_[e].cost));
+  }
   uint32_t other(uint32_t e, uint32_t v) const {
     return edge_[e].v[0] == v ? edge_[e].v[1] : edge_[e].v[0];
   }
@@ -217,7 +233,14 @@ class Decimator {
   std::vector<LoggedCollapse> log_;
   std::vector<uint32_t> log_deleted_, log_modified_;
 
-  std::vector<uint32_t> scratch_a_, scratch_b_;
+  // mark_[x] == stamp_: x is a neighbour of the vertex markNeighbours() was last called for.
+  void markNeighbours(uint32_t v) {
+    ++stamp_;
+    const uint32_t* p = edges_.begin(vedges_[v]);
+    for (uint32_t i = 0; i < vedges_[v].size; ++i) mark_[other(p[i], v)] = stamp_;
+  }
+  std::vector<uint32_t> mark_;
+  uint32_t stamp_ = 0;
 };
 
 Status Decimator::init() {
@@ -245,6 +268,7 @@ Status Decimator::init() {
   reorder();
   m_ = tri_.size() / 3;
   alive_triangles_ = m_;
+  mark_.assign(n_, 0);
   stats_.triangles_in = tin;
   buildAdjacency();
   classifyVertices();
@@ -345,6 +369,8 @@ void Decimator::buildAdjacency() {
   std::vector<uint32_t> degree(n_, 0);
   std::vector<uint32_t> nbr;
   std::vector<uint32_t> nbr_count;
+  edge_.reserve(m_ * 3 / 2 + 16);
+  edge_tris.reserve(m_ * 3 / 2 + 16);
   for (uint32_t a = 0; a < n_; ++a) {
     nbr.clear(), nbr_count.clear();
     const ListRef& l = vtris_[a];
@@ -395,7 +421,8 @@ void Decimator::buildAdjacency() {
 // vertex in each triangle) is a single cycle (interior) or a single path (boundary). Anything
 // else — two fans sharing the vertex, a non-manifold edge — locks the vertex.
 void Decimator::classifyVertices() {
-  std::vector<uint32_t> link;  // pairs
+  std::vector<uint32_t> link;  // (p, q) per triangle: its two vertices other than v
+  std::vector<uint8_t> used;
   for (uint32_t v = 0; v < n_; ++v) {
     if (vflags_[v] & kVertexLocked) continue;
     const ListRef& l = vtris_[v];
@@ -403,49 +430,35 @@ void Decimator::classifyVertices() {
       vflags_[v] |= kVertexDead;
       continue;
     }
-    link.clear();
-    for (uint32_t i = 0; i < l.size; ++i) {
+    size_t d = l.size;
+    link.resize(2 * d);
+    used.assign(d, 0);
+    for (uint32_t i = 0; i < d; ++i) {
       const uint32_t* t = &tri_[3 * tris_.data[l.begin + i]];
       int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
-      link.push_back(t[(k + 1) % 3]);
-      link.push_back(t[(k + 2) % 3]);
+      link[2 * i] = t[(k + 1) % 3];
+      link[2 * i + 1] = t[(k + 2) % 3];
     }
-    // Walk the link from one end (a vertex seen once) or anywhere if it is a cycle; it is one
-    // fan iff the walk uses every link edge.
-    size_t edges = link.size() / 2;
-    uint32_t start = link[0];
-    for (size_t i = 0; i < link.size(); ++i) {
-      size_t seen = size_t(std::count(link.begin(), link.end(), link[i]));
-      if (seen > 2) {
-        start = kNone;
-        break;
+    // Walk the fan from triangle 0 both ways across shared link vertices; it is one fan iff
+    // the walks reach every triangle. O(d²), d the vertex degree.
+    used[0] = 1;
+    size_t reached = 1;
+    for (int side = 0; side < 2; ++side) {
+      uint32_t at = link[side];
+      for (;;) {
+        size_t next = d;
+        for (size_t i = 0; i < d && next == d; ++i)
+          if (!used[i] && (link[2 * i] == at || link[2 * i + 1] == at)) next = i;
+        if (next == d) break;
+        used[next] = 1;
+        ++reached;
+        at = link[2 * next] == at ? link[2 * next + 1] : link[2 * next];
       }
-      if (seen == 1) start = link[i];
     }
-    if (start == kNone) {
-      vflags_[v] |= kVertexLocked;
-      continue;
-    }
-    std::vector<bool> used(edges, false);
-    uint32_t at = start;
-    size_t walked = 0;
-    for (;;) {
-      size_t next = edges;
-      for (size_t i = 0; i < edges; ++i)
-        if (!used[i] && (link[2 * i] == at || link[2 * i + 1] == at)) {
-          next = i;
-          break;
-        }
-      if (next == edges) break;
-      used[next] = true;
-      ++walked;
-      at = link[2 * next] == at ? link[2 * next + 1] : link[2 * next];
-    }
-    if (walked != edges) vflags_[v] |= kVertexLocked;
+    if (reached != d) vflags_[v] |= kVertexLocked;
   }
-  for (size_t e = 0; e < edge_.size(); ++e)
-    if ((vflags_[edge_[e].v[0]] | vflags_[edge_[e].v[1]]) & kVertexLocked)
-      edge_[e].flags |= kEdgeFixed;
+  for (Edge& e : edge_)
+    if ((vflags_[e.v[0]] | vflags_[e.v[1]]) & kVertexLocked) e.flags |= kEdgeFixed;
 }
 
 void Decimator::buildQuadrics() {
@@ -517,7 +530,7 @@ void Decimator::evaluate(uint32_t e) {
   Edge& edge = edge_[e];
   edge.target = vecCast<float>(target);
   edge.keep = keep;
-  edge.cost = float(q.meanError(vecCast<double>(edge.target)));
+  edge.cost = float(q.weightKey(vecCast<double>(edge.target)));
 }
 
 // The seed's infinite weights and the link condition. `fixed` is set when the refusal cannot
@@ -541,15 +554,12 @@ bool Decimator::topologyAllows(uint32_t keep, uint32_t thrown, bool& fixed) {
   }
   if (!opt_.preserve_topology) return true;
   // Link condition: the common neighbours are exactly the opposite vertices.
-  scratch_a_.clear();
-  const uint32_t* pk = edges_.begin(vedges_[keep]);
-  for (uint32_t i = 0; i < vedges_[keep].size; ++i) scratch_a_.push_back(other(pk[i], keep));
+  markNeighbours(keep);
   const uint32_t* pt = edges_.begin(vedges_[thrown]);
   int common = 0;
   for (uint32_t i = 0; i < vedges_[thrown].size; ++i) {
     uint32_t x = other(pt[i], thrown);
-    if (x == keep) continue;
-    if (std::find(scratch_a_.begin(), scratch_a_.end(), x) == scratch_a_.end()) continue;
+    if (x == keep || mark_[x] != stamp_) continue;
     bool is_opposite = false;
     for (int s = 0; s < shared; ++s) is_opposite |= opposite[s] == x;
     if (!is_opposite) return false;
@@ -592,8 +602,7 @@ bool Decimator::foldFree(uint32_t keep, uint32_t thrown, const Vec3d& target) {
       double lb = lengthSquared(before), la = lengthSquared(after);
       if (lb == 0) continue;  // degenerate already: it has no normal to keep
       if (!(la > 1e-12 * lb)) return false;
-      double d = dot(before, after);
-      if (d <= 0 || d * d < cos_max_angle_ * cos_max_angle_ * la * lb) return false;
+      if (dot(before, after) < cos_max_angle_ * std::sqrt(la * lb)) return false;
     }
   }
   return true;
@@ -614,7 +623,7 @@ void Decimator::run() {
       }
     }
     uint32_t keep = edge_[e].v[edge_[e].keep], thrown = edge_[e].v[1 - edge_[e].keep];
-    double error = std::sqrt(edge_[e].cost);
+    double error = collapseError(e);
     if (error > opt_.max_error) {
       block(e, false);
       continue;
@@ -642,7 +651,7 @@ void Decimator::collapse(uint32_t e) {
   bool logging = opt_.record_collapses;
   if (logging)
     log_.push_back({keep, thrown, uint32_t(log_deleted_.size()), uint32_t(log_modified_.size()),
-                    pos_[keep], target, float(std::sqrt(edge_[e].cost))});
+                    pos_[keep], target, float(collapseError(e))});
 
   // Triangles: those on the edge die, the others of VThrow now use VKeep.
   ListRef& lt = vtris_[thrown];
@@ -674,12 +683,13 @@ void Decimator::collapse(uint32_t e) {
 
   // Edges: VThrow's edges move to VKeep, or merge into the edge VKeep already has to the same
   // neighbour (the seed's "weak" insert); the collapsed edge goes.
+  markNeighbours(keep);
   ListRef& le = vedges_[thrown];
   for (uint32_t i = 0; i < le.size; ++i) {
     uint32_t f = edges_.data[le.begin + i];
     if (f == e) continue;
     uint32_t x = other(f, thrown);
-    if (findEdge(keep, x) != kNone) {
+    if (mark_[x] == stamp_) {
       edge_[f].flags |= kEdgeDead;
       heap_.remove(f);
       edges_.erase(vedges_[x], f);
@@ -794,6 +804,8 @@ DecimateResult Decimator::finish() {
   for (size_t i = 0; i < tri_order.size(); ++i)
     for (int k = 0; k < 3; ++k)
       seq.indices[3 * i + k] = vert_new[initial_tri_[3 * tri_order[i] + k]];
+  seq.normals.resize(seq.positions.size());
+  computeTriangleVertexNormals(seq.positions, seq.indices, NormalWeighting::kAngle, seq.normals);
 
   uint32_t vertex_count = uint32_t(seq.vertex_order.size());
   uint32_t triangle_count = uint32_t(m_);
@@ -827,6 +839,72 @@ DecimateResult Decimator::finish() {
 
 }  // namespace
 
+// The error bound as a measured Hausdorff distance. The quadric error is a mean squared
+// distance to planes: it orders collapses well but is not a bound (on armadillo the Hausdorff
+// distance of the result is 2.5–3× the largest collapse error). So the decimation runs with
+// the quadric threshold as a first stop, recording its collapses, and the longest prefix of
+// that sequence whose measured distance to the input is within the bound is kept: bisection on
+// the collapse count with a cheap measure (every vertex and one sample per triangle, both
+// ways), then the full measure (mesh_distance.h's default density) on the candidate, stepping
+// down by bisection again while it fails. The distance grows with the collapse count in practice
+// but not strictly, so the prefix found is within the bound, not always the longest such.
+namespace {
+
+Expected<DecimateResult> boundByHausdorff(const TriangleMesh& mesh, DecimateResult result,
+                                          const DecimateOptions& options) {
+  auto seq = std::make_shared<CollapseSequence>(std::move(result.sequence));
+  ClodMesh lod(seq);
+  MeshDistanceOptions quick;
+  quick.relative_spacing = 0.01;  // 25 times fewer samples than the full measure, plus the vertices
+  Status failure;
+  auto measure = [&](size_t k, const MeshDistanceOptions& how) {
+    lod.setCollapses(k);
+    auto d = meshDistance(mesh, lod.toMesh(), how);
+    if (!d) failure = d.status();
+    return d ? d->hausdorff : std::numeric_limits<double>::infinity();
+  };
+  // A k in [0, hi] whose quick measure is ≤ limit, within 1% of the largest such (the last
+  // percent of collapses is not worth seven more measures); k = 0 always qualifies.
+  auto search = [&](size_t hi, double limit) {
+    size_t lo = 0;
+    if (hi > 0 && measure(hi, quick) <= limit) return hi;
+    while (hi - lo > std::max<size_t>(1, hi / 100)) {
+      size_t mid = lo + (hi - lo + 1) / 2;
+      if (measure(mid, quick) <= limit)
+        lo = mid;
+      else
+        hi = mid;
+    }
+    return lo;
+  };
+  // The quick measure misses maxima inside triangles; when the full one then fails, the quick
+  // limit is scaled by how much it fell short and the search repeats below the failed count.
+  double limit = options.max_error;
+  size_t k = search(lod.maxCollapses(), limit);
+  for (int attempt = 0; k > 0 && failure.isOk(); ++attempt) {
+    double full = measure(k, MeshDistanceOptions{});
+    if (full <= options.max_error) break;
+    double quick_here = measure(k, quick);
+    limit = std::min(limit * 0.9, limit * quick_here / full);
+    k = attempt < 8 ? search(k - 1, limit) : 0;
+  }
+  if (!failure.isOk()) return failure.withContext("decimate: measuring the error bound");
+  lod.setCollapses(k);
+  result.mesh = lod.toMesh();
+  DecimateStats& st = result.stats;
+  st.collapses = k;
+  st.triangles_out = result.mesh.triangleCount();
+  st.vertices_out = result.mesh.positions.size();
+  st.max_error = k == 0 ? 0.0 : double(seq->records[k - 1].error);
+  if (options.record_collapses) {
+    seq->records.resize(k);
+    result.sequence = std::move(*seq);
+  }
+  return result;
+}
+
+}  // namespace
+
 Expected<DecimateResult> decimate(const TriangleMesh& mesh, const DecimateOptions& options) {
   if (!(options.max_normal_angle > 0 && options.max_normal_angle <= 180))
     return Status::errorf("decimate: max_normal_angle {} is not in (0, 180] degrees",
@@ -836,10 +914,15 @@ Expected<DecimateResult> decimate(const TriangleMesh& mesh, const DecimateOption
   if (!(options.boundary_weight >= 0 && std::isfinite(options.boundary_weight)))
     return Status::errorf("decimate: boundary_weight {} is not a finite value ≥ 0",
                           options.boundary_weight);
-  Decimator d(mesh, options);
+  bool bound = std::isfinite(options.max_error) && options.hausdorff_bound;
+  DecimateOptions run_options = options;
+  if (bound) run_options.record_collapses = true;
+  Decimator d(mesh, run_options);
   if (Status s = d.init(); !s) return s;
   d.run();
-  return d.finish();
+  DecimateResult result = d.finish();
+  if (!bound) return result;
+  return boundByHausdorff(mesh, std::move(result), options);
 }
 
 }  // namespace tessera

@@ -2,10 +2,11 @@
 // heap, EdgeCollapse(VKeep, VThrow), the fold look-ahead, infinite weights for boundary and
 // non-manifold edges, the CollapseRecord) with Garland–Heckbert quadric weights.
 //
-// Every edge carries a weight: the quadric error of collapsing it, i.e. the area-weighted mean
-// squared distance from the collapsed vertex to the planes of the original triangles merged
-// into it. The edges sit in an indexed min-heap keyed by weight; the minimum is collapsed, the
-// weights of the edges around the kept vertex change and are updated in O(log n) each.
+// Every edge carries a weight from the quadric of its merged endpoints (the squared distances
+// to the planes of the original triangles merged into them, area-weighted): Q(p)/√(area) at the
+// collapsed position p (see Quadric::weightKey in decimate.cpp for why the square root). The
+// edges sit in an indexed min-heap keyed by weight; the minimum is collapsed. The error of a
+// collapse, reported and bounded, is √(Q(p)/area): the RMS plane distance, object units.
 //
 // The seed's rules, all of them:
 //  - look-ahead: a collapse that turns any modified triangle by more than max_normal_angle, or
@@ -18,11 +19,13 @@
 //    exactly the opposite vertices of the edge's triangles) keeps genus, manifoldness and
 //    boundary loops, and no collapse closes a tetrahedron.
 //
-// Weights are the mean squared distance (area-weighted) rather than Garland's sum: the sum makes
-// a small feature far from its planes cheap, the mean does not, and the Hausdorff distance of the
-// result is what users judge. A collapse changes the weights of the edges around the kept vertex
-// (updated at once, both directions); the edges around its neighbours keep their weights, but
-// those the look-ahead had refused are offered again, since their triangles moved.
+// After a collapse the weights around the kept vertex are stale: its quadric grew. They are
+// marked, not recomputed; an edge reaching the root stale is recomputed and, if its weight
+// grew, pushed down (an O(log n) update) — most weights grow, since merging adds squared
+// distances, so this costs far fewer heap updates than recomputing every edge around the
+// vertex at once, and the edge collapsed is always one whose weight is current. The edges
+// around the neighbours keep their weights, but those the look-ahead refused are offered
+// again, since their triangles moved.
 #pragma once
 
 #include <cstdint>
@@ -44,10 +47,14 @@ enum class Placement : uint8_t {
 struct DecimateOptions {
   // Stop at this many triangles or fewer (0: no count target) ...
   size_t target_triangles = 0;
-  // ... or before the first collapse whose error exceeds this, in object units; whichever comes
-  // first. The error of a collapse is the root-mean-square distance from the collapsed vertex
-  // to the planes of the original triangles merged into it.
+  // ... or when the result would be farther than this from the input, in object units;
+  // whichever comes first. With hausdorff_bound (the default) this bounds the measured
+  // Hausdorff distance between input and output (tessera/lod/mesh_distance.h at its default
+  // density); without, it bounds the quadric error of each collapse: the root-mean-square
+  // distance from the collapsed vertex to the planes of the original triangles merged into it
+  // (faster, but the Hausdorff distance is then typically 2–5× larger).
   double max_error = std::numeric_limits<double>::infinity();
+  bool hausdorff_bound = true;
   Placement placement = Placement::kOptimal;
   // The look-ahead: a collapse may turn no triangle's normal by more than this (degrees).
   double max_normal_angle = 75.0;
@@ -81,6 +88,7 @@ struct CollapseRecord {
 // detail is a prefix of both arrays. indices/positions hold the full-detail mesh.
 struct CollapseSequence {
   std::vector<Vec3f> positions;   // full detail, reordered
+  std::vector<Vec3f> normals;     // per vertex, of the full-detail mesh (kept at every level)
   std::vector<uint32_t> indices;  // full detail, reordered, 3 per triangle
   std::vector<CollapseRecord> records;
   std::vector<uint32_t> index_slots;   // Index[] of every record, concatenated

@@ -133,8 +133,37 @@ Status Renderer::render(Scene& scene, const Camera& camera, const RenderOptions&
     const NodeId id = visible.ids[items[k].payload];
     const EffectiveState& es = states[s];
     DrawCall c;
-    c.mesh = &scene.mesh(scene.meshOf(id)).mesh;
+    const MeshHandle handle = scene.meshOf(id);
+    const MeshResource& resource = scene.mesh(handle);
+    c.mesh = &resource.mesh;
     c.world = arrays.world[s];
+    if (resource.clod) {
+      // Seed 002 §19: the level whose object-space error spans at most clod_pixel_error
+      // pixels where the instance is nearest the eye. At distance d a pixel spans
+      // (t − b)·d / (n·H) in perspective, (t − b)/H in orthographic; divided by the
+      // instance's scale to get object units.
+      if (clod_.size() <= id.value) clod_.resize(id.value + 1);
+      ClodInstance& inst = clod_[id.value];
+      if (inst.mesh != handle.index || !inst.lod) {
+        inst.mesh = handle.index;
+        inst.lod = std::make_unique<ClodMesh>(resource.clod);
+      }
+      const Sphere& ws = arrays.world_sphere[s];
+      const double span = double(camera.viewportTop()) - camera.viewportBottom();
+      double per_pixel = span / camera.imageHeight();
+      if (camera.projection() == ProjectionKind::kPerspective) {
+        const double d = std::max(double(length(ws.center - camera.eye())) - ws.radius,
+                                  double(camera.nearDistance()));
+        per_pixel *= d / camera.nearDistance();
+      }
+      const double scale = std::max(double(c.world.scale), 1e-30);
+      ClodMesh& lod = *inst.lod;
+      lod.setCollapses(lod.collapsesForError(resource.clod_pixel_error * per_pixel / scale));
+      c.mesh = &lod.mesh();
+      c.triangle_count = uint32_t(lod.triangleCount());
+      ++fs.clod_instances;
+      fs.clod_triangles_dropped += resource.mesh.triangleCount() - lod.triangleCount();
+    }
     if (es.material.valid()) {
       const Material& m = scene.material(es.material);
       c.material.base_color = m.base_color;

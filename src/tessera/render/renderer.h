@@ -3,11 +3,13 @@
 // deferred drawing) → raster backend → Image. Seed 002 §1 (camera) and §4 (drawing the scene).
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "tessera/core/error.h"
 #include "tessera/core/image.h"
+#include "tessera/lod/clod_mesh.h"
 #include "tessera/raster/pipeline.h"
 #include "tessera/scene/camera.h"
 #include "tessera/scene/scene.h"
@@ -31,6 +33,8 @@ struct FrameStats {
   uint32_t nodes_culled = 0;   // subtree roots rejected by the frustum cull
   uint32_t visible_leaves = 0;
   uint32_t draw_calls = 0;
+  uint32_t clod_instances = 0;          // drawn through their continuous LOD
+  uint64_t clod_triangles_dropped = 0;  // full-detail triangles those levels left out
   RasterStats raster;
   double update_ms = 0, cull_ms = 0, lod_ms = 0, sort_ms = 0, draw_ms = 0, frame_ms = 0;
 };
@@ -58,6 +62,12 @@ class Renderer {
   std::vector<RasterLight> lights_;
   std::vector<CachedTexture> textures_;
   VisibleSet visible_;  // reused: the cull allocates nothing once it has grown
+  // Continuous LOD: one level per instance (node id), made on first sight of the node.
+  struct ClodInstance {
+    uint32_t mesh = UINT32_MAX;
+    std::unique_ptr<ClodMesh> lod;
+  };
+  std::vector<ClodInstance> clod_;
 };
 
 }  // namespace tessera

@@ -673,17 +673,47 @@ Scene& Scene::operator=(Scene&&) noexcept = default;
 
 // ---- Resources ----
 
-MeshHandle Scene::addMesh(TriangleMesh mesh) {
-  MeshResource r;
-  r.model_box = Aabb::fromPoints(mesh.positions);
+namespace {
+
+// Box = AABB of the points; sphere = its centre, radius the largest distance to a point.
+void boundPoints(std::span<const Vec3f> points, MeshResource& r) {
+  r.model_box = Aabb::fromPoints(points);
   if (!r.model_box.isEmpty()) {
     Vec3f c = r.model_box.center();
     float r2 = 0;
-    for (const Vec3f& p : mesh.positions) r2 = std::max(r2, lengthSquared(p - c));
+    for (const Vec3f& p : points) r2 = std::max(r2, lengthSquared(p - c));
     // Round the radius up by a few ulps so every vertex tests inside despite rounding.
     r.model_sphere = Sphere{c, std::sqrt(r2) * (1 + 4e-7f)};
   }
+}
+
+}  // namespace
+
+MeshHandle Scene::addMesh(TriangleMesh mesh) {
+  MeshResource r;
+  boundPoints(mesh.positions, r);
   r.mesh = std::move(mesh);
+  impl_->model_bounds.push_back({r.model_sphere, r.model_box});
+  impl_->meshes.push_back(std::move(r));
+  return MeshHandle{uint32_t(impl_->meshes.size() - 1)};
+}
+
+Expected<MeshHandle> Scene::addClodMesh(std::shared_ptr<const CollapseSequence> sequence,
+                                        float pixel_error) {
+  if (!sequence || sequence->indices.empty())
+    return Status::error("continuous LOD mesh: the collapse sequence is empty");
+  if (!(pixel_error >= 0) || !std::isfinite(pixel_error))
+    return Status::errorf("continuous LOD mesh: pixel error {} is not a finite value ≥ 0",
+                          pixel_error);
+  MeshResource r;
+  std::vector<Vec3f> every_position = sequence->positions;  // and where collapses move them
+  for (const CollapseRecord& c : sequence->records) every_position.push_back(c.keep_after);
+  boundPoints(every_position, r);
+  r.mesh.positions = sequence->positions;
+  r.mesh.normals = sequence->normals;
+  r.mesh.indices = sequence->indices;
+  r.clod = std::move(sequence);
+  r.clod_pixel_error = pixel_error;
   impl_->model_bounds.push_back({r.model_sphere, r.model_box});
   impl_->meshes.push_back(std::move(r));
   return MeshHandle{uint32_t(impl_->meshes.size() - 1)};

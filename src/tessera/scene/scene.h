@@ -46,6 +46,7 @@
 #include "tessera/core/transform.h"
 #include "tessera/geometry/aabb.h"
 #include "tessera/geometry/sphere.h"
+#include "tessera/lod/decimate.h"
 #include "tessera/mesh/polygon_mesh.h"
 #include "tessera/scene/scene_arrays.h"
 
@@ -76,10 +77,16 @@ struct TextureHandle {
 
 // A mesh with its model-space bounds, computed once when the mesh is added: box = AABB of all
 // positions; sphere = centre of that box, radius = the largest distance from it to a position.
+// A mesh added with addClodMesh also carries its collapse sequence (seed 002 §19 continuous
+// LOD): the renderer then draws each instance at the level whose error covers at most
+// clod_pixel_error pixels, and the bounds cover every level (optimal placement can move a
+// vertex outside the full-detail hull).
 struct MeshResource {
   TriangleMesh mesh;
   Sphere model_sphere;
   Aabb model_box;
+  std::shared_ptr<const CollapseSequence> clod;  // null: drawn as is
+  float clod_pixel_error = 1;
 };
 
 struct Material {
@@ -256,6 +263,10 @@ class Scene {
 
   // ---- Resources. O(1) amortized (addMesh: O(vertices) for the bounds). ----
   MeshHandle addMesh(TriangleMesh mesh);
+  // A continuous-LOD mesh: the resource's mesh is the sequence's full detail (with its
+  // normals). Error: a negative or non-finite pixel error, or an empty sequence.
+  Expected<MeshHandle> addClodMesh(std::shared_ptr<const CollapseSequence> sequence,
+                                   float pixel_error = 1);
   // Error if the material's texture handle is set but not a texture of this scene.
   Expected<MaterialHandle> addMaterial(const Material& material);
   TextureHandle addTexture(Image image);
