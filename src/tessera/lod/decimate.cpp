@@ -174,7 +174,7 @@ class Decimator {
   }
   // sqrt(meanError) at the target, from the key: Q/W = key/√W.
   double collapseError(uint32_t e) const {
-    double w = quadric_[edge_[e].v[0]].weight + quadric_[edge_[e].v[1]].weight;
+    double w = vert_[edge_[e].v[0]].q.weight + vert_[edge_[e].v[1]].q.weight;
     return std::sqrt(w > 0 ? double(edge_[e].cost) / std::sqrt(w) : double(edge_[e].cost));
   }
   uint32_t other(uint32_t e, uint32_t v) const {
@@ -190,7 +190,7 @@ class Decimator {
   int edgeTriangles(uint32_t a, uint32_t b, uint32_t* opposite, int max);
   Vec3d triangleNormal(uint32_t t) const {
     const uint32_t* v = &tri_[3 * t];
-    return cross(pos_[v[1]] - pos_[v[0]], pos_[v[2]] - pos_[v[0]]);
+    return cross(vert_[v[1]].pos - vert_[v[0]].pos, vert_[v[2]].pos - vert_[v[0]].pos);
   }
 
   const TriangleMesh& in_;
@@ -198,8 +198,12 @@ class Decimator {
   double cos_max_angle_;
 
   size_t n_ = 0, m_ = 0;
-  std::vector<Vec3d> pos_;
-  std::vector<Quadric> quadric_;
+  // A vertex's quadric and position side by side: every weight needs both, for both endpoints.
+  struct VertexData {
+    Quadric q;
+    Vec3d pos;
+  };
+  std::vector<VertexData> vert_;
   std::vector<uint8_t> vflags_;
   std::vector<uint32_t> tri_;  // 3 per triangle; a dead triangle has tri_[3t] == kNone
   // The working order (see reorder()): vertex v is input vertex perm_[v]; triangle t is input
@@ -310,11 +314,11 @@ void Decimator::reorder() {
   std::sort(keyed.begin(), keyed.end());
   perm_.resize(n_);
   rank_.resize(n_);
-  pos_.resize(n_);
+  vert_.resize(n_);
   for (size_t i = 0; i < n_; ++i) {
     perm_[i] = uint32_t(keyed[i]);
     rank_[perm_[i]] = uint32_t(i);
-    pos_[i] = vecCast<double>(in_.positions[perm_[i]]);
+    vert_[i].pos = vecCast<double>(in_.positions[perm_[i]]);
   }
   // Triangles (degenerate ones dropped) by counting sort on their lowest vertex.
   size_t tin = in_.indices.size() / 3;
@@ -421,60 +425,72 @@ void Decimator::buildAdjacency() {
 // vertex in each triangle) is a single cycle (interior) or a single path (boundary). Anything
 // else — two fans sharing the vertex, a non-manifold edge — locks the vertex.
 void Decimator::classifyVertices() {
-  std::vector<uint32_t> link;  // (p, q) per triangle: its two vertices other than v
-  std::vector<uint8_t> used;
-  for (uint32_t v = 0; v < n_; ++v) {
-    if (vflags_[v] & kVertexLocked) continue;
-    const ListRef& l = vtris_[v];
-    if (l.size == 0) {
-      vflags_[v] |= kVertexDead;
-      continue;
-    }
-    size_t d = l.size;
-    link.resize(2 * d);
-    used.assign(d, 0);
-    for (uint32_t i = 0; i < d; ++i) {
-      const uint32_t* t = &tri_[3 * tris_.data[l.begin + i]];
-      int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
-      link[2 * i] = t[(k + 1) % 3];
-      link[2 * i + 1] = t[(k + 2) % 3];
-    }
-    // Walk the fan from triangle 0 both ways across shared link vertices; it is one fan iff
-    // the walks reach every triangle. O(d²), d the vertex degree.
-    used[0] = 1;
-    size_t reached = 1;
-    for (int side = 0; side < 2; ++side) {
-      uint32_t at = link[side];
-      for (;;) {
-        size_t next = d;
-        for (size_t i = 0; i < d && next == d; ++i)
-          if (!used[i] && (link[2 * i] == at || link[2 * i + 1] == at)) next = i;
-        if (next == d) break;
-        used[next] = 1;
-        ++reached;
-        at = link[2 * next] == at ? link[2 * next + 1] : link[2 * next];
+  // Each vertex reads only its own fan and writes only its own flags: chunks in parallel.
+  parallelFor(n_, 2048, [&](size_t begin, size_t end) {
+    std::vector<uint32_t> link;  // (p, q) per triangle: its two vertices other than v
+    std::vector<uint8_t> used;
+    for (uint32_t v = uint32_t(begin); v < end; ++v) {
+      if (vflags_[v] & kVertexLocked) continue;
+      const ListRef& l = vtris_[v];
+      if (l.size == 0) {
+        vflags_[v] |= kVertexDead;
+        continue;
       }
+      size_t d = l.size;
+      link.resize(2 * d);
+      used.assign(d, 0);
+      for (uint32_t i = 0; i < d; ++i) {
+        const uint32_t* t = &tri_[3 * tris_.data[l.begin + i]];
+        int k = t[0] == v ? 0 : (t[1] == v ? 1 : 2);
+        link[2 * i] = t[(k + 1) % 3];
+        link[2 * i + 1] = t[(k + 2) % 3];
+      }
+      // Walk the fan from triangle 0 both ways across shared link vertices; it is one fan iff
+      // the walks reach every triangle. O(d²), d the vertex degree.
+      used[0] = 1;
+      size_t reached = 1;
+      for (int side = 0; side < 2; ++side) {
+        uint32_t at = link[side];
+        for (;;) {
+          size_t next = d;
+          for (size_t i = 0; i < d && next == d; ++i)
+            if (!used[i] && (link[2 * i] == at || link[2 * i + 1] == at)) next = i;
+          if (next == d) break;
+          used[next] = 1;
+          ++reached;
+          at = link[2 * next] == at ? link[2 * next + 1] : link[2 * next];
+        }
+      }
+      if (reached != d) vflags_[v] |= kVertexLocked;
     }
-    if (reached != d) vflags_[v] |= kVertexLocked;
-  }
+  });
   for (Edge& e : edge_)
     if ((vflags_[e.v[0]] | vflags_[e.v[1]]) & kVertexLocked) e.flags |= kEdgeFixed;
 }
 
 void Decimator::buildQuadrics() {
-  quadric_.assign(n_, Quadric{});
-  for (size_t t = 0; t < m_; ++t) {
-    const uint32_t* v = &tri_[3 * t];
-    Vec3d n = cross(pos_[v[1]] - pos_[v[0]], pos_[v[2]] - pos_[v[0]]);
-    double len = length(n);
-    double area = 0.5 * len;
-    if (len > 0) n = n / len;
-    double d = -dot(n, pos_[v[0]]);
-    Quadric q;
-    q.addPlane(n, d, area);
-    q.weight = area;
-    for (int k = 0; k < 3; ++k) quadric_[v[k]] += q;
-  }
+  // Triangle quadrics in parallel, then each vertex sums its own in triangle order (the order
+  // a serial pass over the triangles would add them: the same bits on any thread count).
+  std::vector<Quadric> face(m_);
+  parallelFor(m_, 4096, [&](size_t begin, size_t end) {
+    for (size_t t = begin; t < end; ++t) {
+      const uint32_t* v = &tri_[3 * t];
+      Vec3d n = cross(vert_[v[1]].pos - vert_[v[0]].pos, vert_[v[2]].pos - vert_[v[0]].pos);
+      double len = length(n);
+      double area = 0.5 * len;
+      if (len > 0) n = n / len;
+      face[t].addPlane(n, -dot(n, vert_[v[0]].pos), area);
+      face[t].weight = area;
+    }
+  });
+  parallelFor(n_, 2048, [&](size_t begin, size_t end) {
+    for (size_t v = begin; v < end; ++v) {
+      Quadric q;
+      const uint32_t* p = tris_.begin(vtris_[v]);
+      for (uint32_t i = 0; i < vtris_[v].size; ++i) q += face[p[i]];
+      vert_[v].q = q;
+    }
+  });
   if (opt_.lock_boundary) return;
   // Boundary quadrics: for a boundary edge ab of a triangle with normal n, the plane through
   // ab perpendicular to the triangle, weighted by boundary_weight · |ab|², so the collapsed
@@ -484,13 +500,13 @@ void Decimator::buildQuadrics() {
     if (!(vflags_[a] & vflags_[b] & kVertexBoundary)) continue;
     uint32_t opposite[2];
     if (edgeTriangles(a, b, opposite, 2) != 1) continue;
-    Vec3d ab = pos_[b] - pos_[a];
-    Vec3d n = normalize(cross(ab, cross(ab, pos_[opposite[0]] - pos_[a])));
+    Vec3d ab = vert_[b].pos - vert_[a].pos;
+    Vec3d n = normalize(cross(ab, cross(ab, vert_[opposite[0]].pos - vert_[a].pos)));
     double w = opt_.boundary_weight * lengthSquared(ab);
     Quadric q;
-    q.addPlane(n, -dot(n, pos_[a]), w);
-    quadric_[a] += q;
-    quadric_[b] += q;
+    q.addPlane(n, -dot(n, vert_[a].pos), w);
+    vert_[a].q += q;
+    vert_[b].q += q;
   }
 }
 
@@ -515,17 +531,17 @@ int Decimator::edgeTriangles(uint32_t a, uint32_t b, uint32_t* opposite, int max
 void Decimator::evaluate(uint32_t e) {
   uint32_t a = edge_[e].v[0], b = edge_[e].v[1];
   bool ba = vflags_[a] & kVertexBoundary, bb = vflags_[b] & kVertexBoundary;
-  Quadric q = sum(quadric_[a], quadric_[b]);
+  Quadric q = sum(vert_[a].q, vert_[b].q);
   Vec3d target;
   uint8_t keep = 0;
   if (ba != bb) {
     keep = ba ? 0 : 1;
-    target = keep == 0 ? pos_[a] : pos_[b];
+    target = keep == 0 ? vert_[a].pos : vert_[b].pos;
   } else if (opt_.placement == Placement::kEndpoint) {
-    keep = q.eval(pos_[a]) <= q.eval(pos_[b]) ? 0 : 1;
-    target = keep == 0 ? pos_[a] : pos_[b];
-  } else if (!solveOptimal(q, pos_[a], pos_[b], target)) {
-    target = bestOnSegment(q, pos_[a], pos_[b]);
+    keep = q.eval(vert_[a].pos) <= q.eval(vert_[b].pos) ? 0 : 1;
+    target = keep == 0 ? vert_[a].pos : vert_[b].pos;
+  } else if (!solveOptimal(q, vert_[a].pos, vert_[b].pos, target)) {
+    target = bestOnSegment(q, vert_[a].pos, vert_[b].pos);
   }
   Edge& edge = edge_[e];
   edge.target = vecCast<float>(target);
@@ -594,7 +610,7 @@ bool Decimator::foldFree(uint32_t keep, uint32_t thrown, const Vec3d& target) {
       const uint32_t* v = &tri_[3 * p[i]];
       if (v[0] == kNone) continue;
       if (v[0] == fixed_partner || v[1] == fixed_partner || v[2] == fixed_partner) continue;
-      Vec3d q[3] = {pos_[v[0]], pos_[v[1]], pos_[v[2]]};
+      Vec3d q[3] = {vert_[v[0]].pos, vert_[v[1]].pos, vert_[v[2]].pos};
       Vec3d before = cross(q[1] - q[0], q[2] - q[0]);
       for (int k = 0; k < 3; ++k)
         if (v[k] == moving) q[k] = target;
@@ -613,6 +629,15 @@ void Decimator::run() {
   while (!heap_.empty() && alive_triangles_ > target) {
     uint32_t e = heap_.top();
     if (heap_.topKey() == kBlockedKey) break;
+    // The next root is one of the root's children (or comes from below them): start fetching
+    // their records while this edge is handled. The heap top is a random edge of the mesh, so
+    // its record is a cache miss otherwise.
+    for (size_t c = 1; c <= 2 && c < heap_.size(); ++c) {
+      const Edge& next = edge_[heap_.idAt(c)];
+      __builtin_prefetch(&next);
+      __builtin_prefetch(&vert_[next.v[0]]);
+      __builtin_prefetch(&vert_[next.v[1]]);
+    }
     if (edge_[e].flags & kEdgeStale) {
       edge_[e].flags &= uint8_t(~kEdgeStale);
       evaluate(e);
@@ -651,7 +676,7 @@ void Decimator::collapse(uint32_t e) {
   bool logging = opt_.record_collapses;
   if (logging)
     log_.push_back({keep, thrown, uint32_t(log_deleted_.size()), uint32_t(log_modified_.size()),
-                    pos_[keep], target, float(collapseError(e))});
+                    vert_[keep].pos, target, float(collapseError(e))});
 
   // Triangles: those on the edge die, the others of VThrow now use VKeep.
   ListRef& lt = vtris_[thrown];
@@ -703,8 +728,8 @@ void Decimator::collapse(uint32_t e) {
   heap_.remove(e);
   edges_.erase(vedges_[keep], e);
 
-  pos_[keep] = target;
-  quadric_[keep] += quadric_[thrown];
+  vert_[keep].pos = target;
+  vert_[keep].q += vert_[thrown].q;
   vflags_[keep] |= vflags_[thrown] & kVertexBoundary;
   vflags_[thrown] |= kVertexDead;
   ++stats_.collapses;
@@ -758,7 +783,7 @@ DecimateResult Decimator::finish() {
     for (int k = 0; k < 3; ++k) {
       if (remap[v[k]] == kNone) {
         remap[v[k]] = uint32_t(out.positions.size());
-        out.positions.push_back(vecCast<float>(pos_[v[k]]));
+        out.positions.push_back(vecCast<float>(vert_[v[k]].pos));
       }
       out.indices.push_back(remap[v[k]]);
     }

@@ -30,6 +30,8 @@ class EdgeHeap {
   size_t size() const { return entries_.size(); }
   uint32_t top() const { return entries_[0].id; }
   float topKey() const { return entries_[0].key; }
+  // The id at heap position i (< size()): positions 1 and 2 hold the next root candidates.
+  uint32_t idAt(size_t i) const { return entries_[i].id; }
   bool contains(uint32_t id) const { return id < where_.size() && where_[id] != kAbsent; }
   float key(uint32_t id) const { return entries_[where_[id]].key; }
 
