@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 
+#include "tessera/core/parallel.h"
 #include "tessera/lod/clod_mesh.h"
 #include "tessera/lod/decimate.h"
 #include "tessera/lod/detail/edge_heap.h"
@@ -308,14 +309,24 @@ TEST(Decimate, HonoursTheErrorBoundAsHausdorffDistance) {
   }
 }
 
-TEST(Decimate, SameOutputEveryRun) {
-  TriangleMesh in = noisyTorus(11);
+TEST(Decimate, SameOutputEveryRunAndThreadCount) {
+  TriangleMesh in = *geodesicSphere(1.0f, 6);  // 81 920 triangles: several parallel chunks
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> u(-0.002f, 0.002f);
+  for (Vec3f& p : in.positions) p += Vec3f{u(rng), u(rng), u(rng)};
   DecimateOptions o;
-  o.target_triangles = 400;
+  o.target_triangles = 2000;
   auto a = decimate(in, o), b = decimate(in, o);
-  ASSERT_TRUE(a && b);
+  Expected<DecimateResult> c = Status::error("not run");
+  {
+    ThreadLimit one(1);
+    c = decimate(in, o);
+  }
+  ASSERT_TRUE(a && b && c);
   EXPECT_EQ(a->mesh.indices, b->mesh.indices);
   EXPECT_EQ(a->mesh.positions, b->mesh.positions);
+  EXPECT_EQ(a->mesh.indices, c->mesh.indices);
+  EXPECT_EQ(a->mesh.positions, c->mesh.positions);
 }
 
 TEST(Decimate, BadInputIsAnErrorThatNamesThePlace) {
