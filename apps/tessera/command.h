@@ -9,6 +9,7 @@
 #include <functional>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace tessera::cli {
 
@@ -24,6 +25,11 @@ struct UsageError {
 // "WxH" with each side in 1..max_side (--size of render and draw2d); UsageError otherwise.
 std::pair<int, int> parseImageSize(const std::string& text, int max_side);
 
+// The camera flags `render`, `lod terrain` (and their followers) share: --eye, --target, --up
+// (x,y,z each) and --fovy (vertical, degrees, its default shown).
+void addCameraOptions(CLI::App& sub, std::vector<float>& eye, std::vector<float>& target,
+                      std::vector<float>& up, float& fovy);
+
 // Each subcommand adds itself to the app and returns the action to run when it was chosen.
 // The action returns the exit status; it may throw UsageError.
 using Action = std::function<int()>;
@@ -35,6 +41,7 @@ Action addBench(CLI::App& app);
 Action addRender(CLI::App& app);
 Action addDraw2d(CLI::App& app);
 Action addCollide(CLI::App& app);
+Action addLod(CLI::App& app);
 Action addSimplify(CLI::App& app);
 
 }  // namespace tessera::cli

@@ -20,6 +20,16 @@ std::pair<int, int> parseImageSize(const std::string& text, int max_side) {
   return {w, h};
 }
 
+void addCameraOptions(CLI::App& sub, std::vector<float>& eye, std::vector<float>& target,
+                      std::vector<float>& up, float& fovy) {
+  sub.add_option("--eye", eye, "Eye position x,y,z")->delimiter(',')->expected(3);
+  sub.add_option("--target", target, "Point looked at x,y,z")->delimiter(',')->expected(3);
+  sub.add_option("--up", up, "Up hint x,y,z (default 0,1,0)")->delimiter(',')->expected(3);
+  sub.add_option("--fovy", fovy, "Vertical field of view, degrees")
+      ->check(CLI::Range(0.01f, 179.0f))
+      ->capture_default_str();
+}
+
 }  // namespace tessera::cli
 
 int main(int argc, char** argv) {
@@ -41,6 +51,7 @@ int main(int argc, char** argv) {
   add(addRender);
   add(addDraw2d);
   add(addCollide);
+  add(addLod);
   add(addSimplify);
 
   try {

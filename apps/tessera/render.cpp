@@ -9,12 +9,20 @@
 // warm-up frames (the scene loaded once); --json prints the medians and per-stage times.
 // --turntable N writes N frames orbiting the model, OUT_0000.png … (a progress bar on a tty).
 // --scene-camera looks through the scene's first camera node instead.
+//
+// --terrain renders a view-dependent terrain instead of INPUT (seed 001, src/tessera/lod/
+// pquadtree.h): a --terrain-size² height field (diamond-square from --seed, or --heightmap FILE),
+// its P-quadtree selected for the render camera at --pixel-error pixels (normal-cone culling on)
+// and triangulated, per frame for a turntable. Without --eye the camera looks across the terrain
+// from above (eye c + (0, 0.35 W, 0.75 W), target c + (0, 0, −0.15 W), as `tessera lod terrain`).
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,6 +32,7 @@
 #include "tessera/core/image.h"
 #include "tessera/core/parallel.h"
 #include "tessera/core/progress.h"
+#include "tessera/lod/pquadtree.h"
 #include "tessera/render/default_scene.h"
 #include "tessera/render/framing.h"
 #include "tessera/render/renderer.h"
@@ -49,7 +58,63 @@ struct RenderCliOptions {
   bool json = false;
   bool no_simd = false;
   bool scene_camera = false;
+  bool terrain = false;
+  int terrain_size = 513;
+  uint64_t seed = 1;
+  std::string heightmap;
+  double pixel_error = 1;
 };
+
+// The terrain of --terrain: its P-quadtree, and the mesh selected for one camera.
+struct TerrainLod {
+  PQuadtree tree;
+  LodTriangulator triangulator;
+  std::vector<uint8_t> state;
+  Sphere bounds;
+  Aabb box;
+
+  // A one-node scene holding the terrain refined for `camera` (the camera's eye, vertical field
+  // of view and image height set the screen-space error bound).
+  Expected<Scene> sceneFor(const Camera& camera, double pixel_error) {
+    const double fov = 2 * std::atan((double(camera.viewportTop()) - camera.viewportBottom()) /
+                                     (2 * double(camera.nearDistance())));
+    const Vec3f e = camera.eye();
+    auto view = makeLodView({e.x, e.y, e.z}, fov, camera.imageHeight(), pixel_error, true);
+    if (!view) return view.status();
+    selectNodes(tree, *view, state);
+    TriangleMesh mesh;
+    triangulator.triangulate(tree, state, mesh);
+    Scene scene;
+    auto node = scene.addGeometry(scene.root(), scene.addMesh(std::move(mesh)), {});
+    if (!node) return node.status();
+    return scene;
+  }
+};
+
+Expected<std::unique_ptr<TerrainLod>> buildTerrain(const RenderCliOptions& o) {
+  if (!isPowerOfTwoPlusOne(o.terrain_size) || o.terrain_size > 4097)
+    throw UsageError{
+        fmt::format("--terrain-size must be 2^m + 1 in [3, 4097] (e.g. 257, 513, 1025), not {}",
+                    o.terrain_size)};
+  TerrainOptions to;
+  to.size = o.terrain_size;
+  to.seed = o.seed;
+  to.heightmap = o.heightmap;
+  auto image = makeTerrain(to);
+  if (!image) return image.status();
+  auto tree = PQuadtree::build(std::move(*image));
+  if (!tree) return tree.status();
+  auto t = std::make_unique<TerrainLod>();
+  t->tree = std::move(*tree);
+  t->state.resize(t->tree.nodeCount());
+  for (size_t s = 0; s < t->tree.sampleCount(); ++s) t->box.extend(t->tree.position(uint32_t(s)));
+  const Vec3f c = t->box.center();
+  float r = 0;
+  for (size_t s = 0; s < t->tree.sampleCount(); ++s)
+    r = std::max(r, length(t->tree.position(uint32_t(s)) - c));
+  t->bounds = {c, r};
+  return t;
+}
 
 Vec3f vec3(const std::vector<float>& v, const char* name) {
   if (v.size() != 3) throw UsageError{fmt::format("{}: expected x,y,z", name)};
@@ -100,10 +165,21 @@ int run(const RenderCliOptions& o) {
   if (!o.eye.empty() != !o.target.empty()) throw UsageError{"--eye and --target go together"};
   if (o.near && o.far && !(*o.near < *o.far))
     throw UsageError{fmt::format("--near {} must be less than --far {}", *o.near, *o.far)};
+  if (o.terrain && !o.input.empty())
+    throw UsageError{"--terrain renders a generated terrain and takes no INPUT"};
+  if (!o.terrain && (!o.heightmap.empty())) throw UsageError{"--heightmap needs --terrain"};
 
-  // The scene.
+  // The scene (for --terrain: made per frame from the camera, see below).
   Scene scene;
-  if (o.input.empty()) {
+  std::unique_ptr<TerrainLod> terrain;
+  if (o.terrain) {
+    auto t = buildTerrain(o);
+    if (!t) {
+      fmt::print(stderr, "tessera render: {}\n", t.error());
+      return kExitBadInput;
+    }
+    terrain = std::move(*t);
+  } else if (o.input.empty()) {
     scene = makeDefaultScene();
   } else {
     auto loaded = loadAny(o.input, /*add_normals=*/true);
@@ -114,11 +190,18 @@ int run(const RenderCliOptions& o) {
     scene = std::move(loaded->scene);
   }
   scene.update();
-  const Sphere bounds = scene.worldSphere(scene.root());
+  const Sphere bounds = terrain ? terrain->bounds : scene.worldSphere(scene.root());
 
   // The camera (for frame k of a turntable).
   auto cameraFor = [&](int frame) -> Expected<Camera> {
     if (o.scene_camera) return sceneCamera(scene, width, height, o.near, o.far);
+    if (terrain && o.eye.empty() && o.turntable == 0) {
+      const Vec3f c = terrain->box.center();
+      const float w = std::max(terrain->box.extent().x, terrain->box.extent().z);
+      const Vec3f up = o.up.empty() ? Vec3f{0, 1, 0} : vec3(o.up, "--up");
+      return cameraFromLookAt(c + Vec3f{0, 0.35f * w, 0.75f * w}, c + Vec3f{0, 0, -0.15f * w}, up,
+                              o.fovy, width, height, o.near, o.far, bounds);
+    }
     if (!o.eye.empty()) {
       const Vec3f up = o.up.empty() ? Vec3f{0, 1, 0} : vec3(o.up, "--up");
       return cameraFromLookAt(vec3(o.eye, "--eye"), vec3(o.target, "--target"), up, o.fovy, width,
@@ -128,7 +211,7 @@ int run(const RenderCliOptions& o) {
     f.near = o.near;
     f.far = o.far;
     // The default scene has its own fitted view (its ground plane would dominate the bounds).
-    if (o.input.empty() && !o.near && !o.far && o.fovy == kDefaultFovYDegrees)
+    if (o.input.empty() && !terrain && !o.near && !o.far && o.fovy == kDefaultFovYDegrees)
       return defaultSceneCamera(width, height, frame, std::max(1, o.turntable));
     if (o.turntable > 0)
       return turntableCamera(bounds, frame, o.turntable, width, height, o.fovy, f);
@@ -159,6 +242,14 @@ int run(const RenderCliOptions& o) {
         fmt::print(stderr, "tessera render: {}\n", cam.error());
         return kExitBadInput;
       }
+      if (terrain) {  // refined for this frame's camera
+        auto s = terrain->sceneFor(*cam, o.pixel_error);
+        if (!s) {
+          fmt::print(stderr, "tessera render: {}\n", s.error());
+          return kExitBadInput;
+        }
+        scene = std::move(*s);
+      }
       if (Status st = renderer.render(scene, *cam, ro, image, &stats); !st) {
         fmt::print(stderr, "tessera render: {}\n", st.message());
         return kExitBadInput;
@@ -181,6 +272,14 @@ int run(const RenderCliOptions& o) {
   if (!cam) {
     fmt::print(stderr, "tessera render: {}\n", cam.error());
     return kExitBadInput;
+  }
+  if (terrain) {
+    auto s = terrain->sceneFor(*cam, o.pixel_error);
+    if (!s) {
+      fmt::print(stderr, "tessera render: {}\n", s.error());
+      return kExitBadInput;
+    }
+    scene = std::move(*s);
   }
   std::vector<double> times;
   const int frames = o.repeat > 0 ? o.repeat + 2 : 1;
@@ -237,12 +336,7 @@ Action addRender(CLI::App& app) {
   sub->add_option("input", o->input, "Mesh file, .gltf/.glb, .json scene or .tsc scene");
   sub->add_option("-o,--output", o->output, "Output PNG")->required();
   sub->add_option("--size", o->size, "Image size WxH")->capture_default_str();
-  sub->add_option("--eye", o->eye, "Eye position x,y,z")->delimiter(',')->expected(3);
-  sub->add_option("--target", o->target, "Point looked at x,y,z")->delimiter(',')->expected(3);
-  sub->add_option("--up", o->up, "Up hint x,y,z (default 0,1,0)")->delimiter(',')->expected(3);
-  sub->add_option("--fovy", o->fovy, "Vertical field of view, degrees")
-      ->check(CLI::Range(0.01f, 179.0f))
-      ->capture_default_str();
+  addCameraOptions(*sub, o->eye, o->target, o->up, o->fovy);
   sub->add_option("--near", o->near, "Near plane distance (default from bounds)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--far", o->far, "Far plane distance (default from bounds)")
@@ -270,6 +364,18 @@ Action addRender(CLI::App& app) {
                 "Look through the scene's first camera node (JSON \"camera\", glTF cameras)")
       ->excludes("--eye")
       ->excludes("--turntable");
+  sub->add_flag("--terrain", o->terrain,
+                "Render a view-dependent terrain (P-quadtree, seed 001) instead of INPUT")
+      ->excludes("--scene-camera");
+  sub->add_option("--terrain-size", o->terrain_size, "--terrain: height-field side, 2^m + 1")
+      ->capture_default_str();
+  sub->add_option("--seed", o->seed, "--terrain: seed of the diamond-square generator")
+      ->capture_default_str();
+  sub->add_option("--heightmap", o->heightmap,
+                  "--terrain: height map (binary PGM or ESRI ASCII grid), resampled");
+  sub->add_option("--pixel-error", o->pixel_error, "--terrain: screen-space error, pixels")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   return [o] { return run(*o); };
 }
 
