@@ -1002,6 +1002,23 @@ struct Rasterizer::Impl {
         on_wire = d < 0.75f;
         if (call.wireframe && !on_wire) return;
       }
+      float b0, b1, b2;
+      perspectiveWeights(rv, l0, l1, l2, b0, b1, b2);
+      Vec4f texel{1, 1, 1, 1};
+      if (textured && !on_wire) {
+        const float iw = 1.0f / (l0 * rv[0].iw + l1 * rv[1].iw + l2 * rv[2].iw);
+        const float u = uv[0].x * b0 + uv[1].x * b1 + uv[2].x * b2;
+        const float v = uv[0].y * b0 + uv[1].y * b1 + uv[2].y * b2;
+        // The footprint: d(u, v)/d(x, y) of the perspective-correct quotient.
+        const float ux = (tg.ux - u * tg.wx) * iw, uy = (tg.uy - u * tg.wy) * iw;
+        const float vx = (tg.vx - v * tg.wx) * iw, vy = (tg.vy - v * tg.wy) * iw;
+        const float tw = float(texture->width()), th = float(texture->height());
+        const float fx2 = (ux * tw) * (ux * tw) + (vx * th) * (vx * th);
+        const float fy2 = (uy * tw) * (uy * tw) + (vy * th) * (vy * th);
+        const float lod = 0.5f * std::log2(std::max(fx2, fy2));
+        texel = texture->sample(u, v, lod);
+        if (call.material.alpha_cutout && texel.w < 0.5f) return;
+      }
       tc.depth[pix] = z;
       tc.covered[size_t(y - tc.y0)] |= uint64_t(1) << (x - tc.x0);
       ++tc.shaded;
@@ -1009,23 +1026,7 @@ struct Rasterizer::Impl {
       if (on_wire) {
         rgb = wire_color;
       } else {
-        float b0, b1, b2;
-        perspectiveWeights(rv, l0, l1, l2, b0, b1, b2);
-        Vec3f tex{1, 1, 1};
-        if (textured) {
-          const float iw = 1.0f / (l0 * rv[0].iw + l1 * rv[1].iw + l2 * rv[2].iw);
-          const float u = uv[0].x * b0 + uv[1].x * b1 + uv[2].x * b2;
-          const float v = uv[0].y * b0 + uv[1].y * b1 + uv[2].y * b2;
-          // The footprint: d(u, v)/d(x, y) of the perspective-correct quotient.
-          const float ux = (tg.ux - u * tg.wx) * iw, uy = (tg.uy - u * tg.wy) * iw;
-          const float vx = (tg.vx - v * tg.wx) * iw, vy = (tg.vy - v * tg.wy) * iw;
-          const float tw = float(texture->width()), th = float(texture->height());
-          const float fx2 = (ux * tw) * (ux * tw) + (vx * th) * (vx * th);
-          const float fy2 = (uy * tw) * (uy * tw) + (vy * th) * (vy * th);
-          const float lod = 0.5f * std::log2(std::max(fx2, fy2));
-          const Vec4f c = texture->sample(u, v, lod);
-          tex = Vec3f{c.x, c.y, c.z};
-        }
+        const Vec3f tex{texel.x, texel.y, texel.z};
         if (t.shading == Shading::kFlat) {
           rgb = Vec3f{flat_color.x * tex.x, flat_color.y * tex.y, flat_color.z * tex.z};
         } else {
@@ -1274,7 +1275,8 @@ Status Rasterizer::render(const Camera& camera, std::span<const DrawCall> calls,
   im.depth.resize(pixels);
   if (out.width != w || out.height != h || out.channels != 4) out = Image(w, h, 4);
   im.clear_color = {toByte(options.background.x), toByte(options.background.y),
-                    toByte(options.background.z), 255};
+                    toByte(options.background.z),
+                    uint8_t(std::lround(std::clamp(options.background_alpha, 0.0f, 1.0f) * 255))};
   im.clear_depth_row.fill(im.reversed ? 0.0f : 1.0f);
   {
     uint32_t rgba;

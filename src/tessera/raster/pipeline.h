@@ -67,6 +67,9 @@ struct RasterMaterial {
   Vec3f specular{0, 0, 0};
   float shininess = 0;
   const Texture* texture = nullptr;  // must outlive the render call
+  // Alpha cutout (impostors, foliage): a textured pixel whose texel alpha is below 0.5 is not
+  // drawn at all (no colour, no depth), so what shows through is what lies behind.
+  bool alpha_cutout = false;
 };
 
 // How a draw call reads mesh.indices (seed 004 slides 25–26): a list (3 per triangle), a strip
@@ -96,7 +99,8 @@ struct DrawCall {
 
 struct RasterOptions {
   Vec3f ambient{0.12f, 0.12f, 0.12f};
-  Vec3f background{1, 1, 1};  // linear [0, 1]
+  Vec3f background{1, 1, 1};   // linear [0, 1]
+  float background_alpha = 1;  // [0, 1]: 0 gives a transparent background (impostor textures)
   Vec3f wire_color{0.05f, 0.05f, 0.05f};
   bool simd = true;  // false: the scalar reference path (same image)
   // Tests: count, per pixel, the fragments of front-facing and back-facing triangles that

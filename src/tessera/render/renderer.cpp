@@ -169,6 +169,7 @@ Status Renderer::render(Scene& scene, const Camera& camera, const RenderOptions&
       c.material.base_color = m.base_color;
       c.material.specular = m.specular;
       c.material.shininess = m.shininess;
+      c.material.alpha_cutout = m.alpha_cutout;
     }
     if (es.texture.valid()) c.material.texture = &texture(scene, es.texture);
     c.shading = options.shading.value_or(es.shading);

@@ -93,7 +93,8 @@ struct Material {
   Vec4f base_color{1, 1, 1, 1};  // RGBA in [0, 1]
   Vec3f specular{0, 0, 0};
   float shininess = 0;
-  TextureHandle texture;  // invalid = untextured
+  TextureHandle texture;      // invalid = untextured
+  bool alpha_cutout = false;  // texels with alpha < 0.5 are not drawn (impostors); not streamed
   bool operator==(const Material&) const = default;
 };
 
