@@ -318,6 +318,30 @@ TEST(MeshDistance, SameNumbersForAnyThreadCount) {
   EXPECT_NEAR(r2->rms, results[0].rms, 0.01 * results[0].rms);
 }
 
+// Vertices only: the maximum is exactly the largest vertex distance both ways (brute force over
+// distancesToMesh), never above the sampled one's, and the bound is the longest edge.
+TEST(MeshDistance, VerticesOnlyIsTheLargestVertexDistance) {
+  TriangleMesh a = bumpySphere(24, 12, 1.0f, 0.05f, 3), b = bumpySphere(10, 6, 1.0f, 0.0f, 4);
+  MeshDistanceOptions o;
+  o.sample_triangles = false;
+  auto v = meshDistance(a, b, o);
+  auto full = meshDistance(a, b);
+  ASSERT_TRUE(v && full);
+  double expect = 0;
+  for (auto [from, to] : {std::pair{&a, &b}, std::pair{&b, &a}}) {
+    std::vector<Vec3d> points;
+    for (const Vec3f& p : from->positions) points.push_back(vecCast<double>(p));
+    auto d = distancesToMesh(points, *to);
+    ASSERT_TRUE(d);
+    for (double x : *d) expect = std::max(expect, x);
+  }
+  EXPECT_DOUBLE_EQ(v->hausdorff, expect);
+  EXPECT_LE(v->hausdorff, full->hausdorff);
+  EXPECT_GT(v->a_to_b.error_bound, 0);
+  o.sample_vertices = false;
+  EXPECT_FALSE(meshDistance(a, b, o));
+}
+
 TEST(MeshDistance, BadInputIsAnError) {
   const TriangleMesh good = square(0);
   auto expectError = [](const Expected<MeshDistance>& r, const std::string& message) {

@@ -869,9 +869,9 @@ DecimateResult Decimator::finish() {
 // distance of the result is 2.5–3× the largest collapse error). So the decimation runs with
 // the quadric threshold as a first stop, recording its collapses, and the longest prefix of
 // that sequence whose measured distance to the input is within the bound is kept: bisection on
-// the collapse count with a cheap measure (every vertex and one sample per triangle, both
-// ways), then the full measure (mesh_distance.h's default density) on the candidate, stepping
-// down by bisection again while it fails. The distance grows with the collapse count in practice
+// the collapse count with a cheap measure (the vertices of both meshes), then a sampled one and
+// the full one (mesh_distance.h's default density) on the candidate, stepping down by bisection
+// again while they fail. The distance grows with the collapse count in practice
 // but not strictly, so the prefix found is within the bound, not always the longest such.
 namespace {
 
@@ -879,8 +879,11 @@ Expected<DecimateResult> boundByHausdorff(const TriangleMesh& mesh, DecimateResu
                                           const DecimateOptions& options) {
   auto seq = std::make_shared<CollapseSequence>(std::move(result.sequence));
   ClodMesh lod(seq);
-  MeshDistanceOptions quick;
-  quick.relative_spacing = 0.01;  // 25 times fewer samples than the full measure, plus the vertices
+  // Three measures, cheapest first: every vertex both ways (a lower estimate of the distance),
+  // samples every 1% of the diagonal, and the full 0.2% one the bound is stated in.
+  MeshDistanceOptions vertices, medium, full;
+  vertices.sample_triangles = false;
+  medium.relative_spacing = 0.01;
   Status failure;
   auto measure = [&](size_t k, const MeshDistanceOptions& how) {
     lod.setCollapses(k);
@@ -888,31 +891,37 @@ Expected<DecimateResult> boundByHausdorff(const TriangleMesh& mesh, DecimateResu
     if (!d) failure = d.status();
     return d ? d->hausdorff : std::numeric_limits<double>::infinity();
   };
-  // A k in [0, hi] whose quick measure is ≤ limit, within 1% of the largest such (the last
+  // A k in [0, hi] whose `how` measure is ≤ limit, within 1% of the largest such (the last
   // percent of collapses is not worth seven more measures); k = 0 always qualifies.
-  auto search = [&](size_t hi, double limit) {
+  auto search = [&](size_t hi, double limit, const MeshDistanceOptions& how) {
     size_t lo = 0;
-    if (hi > 0 && measure(hi, quick) <= limit) return hi;
-    while (hi - lo > std::max<size_t>(1, hi / 100)) {
+    if (hi > 0 && measure(hi, how) <= limit) return hi;
+    while (hi - lo > std::max<size_t>(1, hi / 100) && failure.isOk()) {
       size_t mid = lo + (hi - lo + 1) / 2;
-      if (measure(mid, quick) <= limit)
+      if (measure(mid, how) <= limit)
         lo = mid;
       else
         hi = mid;
     }
     return lo;
   };
-  // The quick measure misses maxima inside triangles; when the full one then fails, the quick
-  // limit is scaled by how much it fell short and the search repeats below the failed count.
-  double limit = options.max_error;
-  size_t k = search(lod.maxCollapses(), limit);
-  for (int attempt = 0; k > 0 && failure.isOk(); ++attempt) {
-    double full = measure(k, MeshDistanceOptions{});
-    if (full <= options.max_error) break;
-    double quick_here = measure(k, quick);
-    limit = std::min(limit * 0.9, limit * quick_here / full);
-    k = attempt < 8 ? search(k - 1, limit) : 0;
-  }
+  // A cheaper measure misses maxima inside triangles; when the finer one then fails at k, the
+  // cheaper one's limit is scaled by how much it fell short and the search repeats below k.
+  double vertex_limit = options.max_error, medium_limit = options.max_error;
+  auto verify = [&](size_t k, const MeshDistanceOptions& check, const MeshDistanceOptions& cheap,
+                    double& limit) {
+    for (int attempt = 0; k > 0 && failure.isOk(); ++attempt) {
+      double fine = measure(k, check);
+      if (fine <= options.max_error) break;
+      double coarse = measure(k, cheap);
+      limit = std::min(limit * 0.9, limit * coarse / fine);
+      k = attempt < 8 ? search(k - 1, limit, cheap) : 0;
+    }
+    return k;
+  };
+  size_t k = search(lod.maxCollapses(), vertex_limit, vertices);
+  k = verify(k, medium, vertices, vertex_limit);
+  k = verify(k, full, medium, medium_limit);
   if (!failure.isOk()) return failure.withContext("decimate: measuring the error bound");
   lod.setCollapses(k);
   result.mesh = lod.toMesh();

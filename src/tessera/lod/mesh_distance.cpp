@@ -532,25 +532,32 @@ class BlockMeasurer {
 Measured measure(const PreparedMesh& from, const TriangleTree& to, double density,
                  const MeshDistanceOptions& options, uint64_t side) {
   const size_t nt = from.triangles.size();
-  std::vector<Vec3d> centroids(nt);
-  for (size_t t = 0; t < nt; ++t) centroids[t] = from.triangles[t].centroid();
-  const std::vector<uint32_t> order = mortonOrder(centroids, from.box);
   std::vector<Sums> tri_sums(chunkCount(nt, kTriangleGrain));
-  parallelFor(nt, kTriangleGrain, [&](size_t begin, size_t end) {
-    Sums& s = tri_sums[begin / kTriangleGrain];
-    BlockMeasurer blocks(to, s);
-    for (size_t i = begin; i < end; ++i) {
-      const uint32_t t = order[i];
-      const Triangle3d& tri = from.triangles[t];
-      const uint64_t k = subdivisions(tri.area(), density);
-      const double weight = tri.area() / double(k * k);
-      SplitMix64 rng{mix(mix(options.seed, side), t)};
-      forEachSampleBlock(tri, k, rng,
-                         [&](std::span<const Vec3d> points) { blocks.add(points, weight); });
-      s.bound = std::max(s.bound, longestEdge(tri) / double(k));
-    }
-    blocks.flush();
-  });
+  if (options.sample_triangles) {
+    std::vector<Vec3d> centroids(nt);
+    for (size_t t = 0; t < nt; ++t) centroids[t] = from.triangles[t].centroid();
+    const std::vector<uint32_t> order = mortonOrder(centroids, from.box);
+    parallelFor(nt, kTriangleGrain, [&](size_t begin, size_t end) {
+      Sums& s = tri_sums[begin / kTriangleGrain];
+      BlockMeasurer blocks(to, s);
+      for (size_t i = begin; i < end; ++i) {
+        const uint32_t t = order[i];
+        const Triangle3d& tri = from.triangles[t];
+        const uint64_t k = subdivisions(tri.area(), density);
+        const double weight = tri.area() / double(k * k);
+        SplitMix64 rng{mix(mix(options.seed, side), t)};
+        forEachSampleBlock(tri, k, rng,
+                           [&](std::span<const Vec3d> points) { blocks.add(points, weight); });
+        s.bound = std::max(s.bound, longestEdge(tri) / double(k));
+      }
+      blocks.flush();
+    });
+  } else {
+    Sums edges;  // vertices only: every point of a triangle is within its longest edge of one
+    for (const Triangle3d& tri : from.triangles)
+      edges.bound = std::max(edges.bound, longestEdge(tri));
+    tri_sums.assign(1, edges);
+  }
   Sums total;
   for (const Sums& s : tri_sums) total.merge(s);
   if (options.sample_vertices) {
@@ -589,6 +596,8 @@ double diagonalOf(const PreparedMesh& a, const PreparedMesh& b) {
 // sampled meshes stay within max_samples at that density.
 Expected<double> samplingDensity(const MeshDistanceOptions& o, const PreparedMesh& a,
                                  const PreparedMesh& b, bool both_sides) {
+  if (!o.sample_triangles && !o.sample_vertices)
+    return Status::error("mesh distance: neither triangles nor vertices are sampled");
   if (!(o.samples_per_area >= 0) || !std::isfinite(o.samples_per_area))
     return Status::errorf("mesh distance: samples_per_area {} is not a finite number ≥ 0",
                           o.samples_per_area);
@@ -611,10 +620,11 @@ Expected<double> samplingDensity(const MeshDistanceOptions& o, const PreparedMes
   }
   double count = 0;
   auto add = [&](const PreparedMesh& m) {
-    for (const Triangle3d& t : m.triangles) {
-      const double k = double(subdivisions(t.area(), density));
-      count += k * k;
-    }
+    if (o.sample_triangles)
+      for (const Triangle3d& t : m.triangles) {
+        const double k = double(subdivisions(t.area(), density));
+        count += k * k;
+      }
     if (o.sample_vertices) count += double(m.used_vertices.size());
   };
   add(a);

@@ -47,7 +47,10 @@ struct MeshDistanceOptions {
   uint64_t total_samples = 0;       // about this many on both together (spread by area)
   double relative_spacing = 0.002;  // spacing s = relative_spacing × D (see the header comment)
   bool sample_vertices = true;      // also measure every vertex a triangle uses
-  uint64_t seed = 0x7e55e7a;        // for the jitter inside the sub-triangles
+  // false: vertices only (a cheap lower estimate of the maximum, for searches); mean and rms
+  // are then 0 and error_bound the longest edge (every point is that close to a vertex).
+  bool sample_triangles = true;
+  uint64_t seed = 0x7e55e7a;  // for the jitter inside the sub-triangles
   // Refuse (with an error, before any work) a density that would take more samples than this.
   uint64_t max_samples = uint64_t(1) << 28;
 };
