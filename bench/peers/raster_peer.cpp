@@ -52,6 +52,7 @@
 #include <vector>
 
 #include "median_reporter.h"
+#include "subdivide.h"
 #include "tessera/core/parallel.h"
 #include "tessera/mesh/io/mesh_io.h"
 #include "tessera/mesh/normals.h"
@@ -73,34 +74,6 @@ constexpr int kThreads = 2;
 constexpr int kWarmupFrames = 3;
 constexpr float kFovYDegrees = 40;
 constexpr float kSpacing = 1.1f;  // instance spacing, in units of the mesh's largest extent
-
-// 1-to-4 subdivision at edge midpoints: each triangle (a, b, c) becomes (a, ab, ca),
-// (ab, b, bc), (ca, bc, c), (ab, bc, ca), orientation kept; a midpoint is made once per edge
-// (map keyed by the sorted vertex pair), so the result stays closed where the input is.
-// Normals are recomputed (angle-weighted), positions of the old vertices are kept.
-TriangleMesh subdivide(const TriangleMesh& in) {
-  TriangleMesh out;
-  out.positions = in.positions;
-  std::unordered_map<uint64_t, uint32_t> midpoint;
-  midpoint.reserve(in.indices.size());
-  auto mid = [&](uint32_t a, uint32_t b) {
-    uint64_t key = (uint64_t(std::min(a, b)) << 32) | std::max(a, b);
-    auto [it, added] = midpoint.try_emplace(key, uint32_t(out.positions.size()));
-    if (added) out.positions.push_back((in.positions[a] + in.positions[b]) * 0.5f);
-    return it->second;
-  };
-  out.indices.reserve(in.indices.size() * 4);
-  for (size_t t = 0; t < in.triangleCount(); ++t) {
-    uint32_t a = in.indices[3 * t], b = in.indices[3 * t + 1], c = in.indices[3 * t + 2];
-    uint32_t ab = mid(a, b), bc = mid(b, c), ca = mid(c, a);
-    out.addTriangle(a, ab, ca);
-    out.addTriangle(ab, b, bc);
-    out.addTriangle(ca, bc, c);
-    out.addTriangle(ab, bc, ca);
-  }
-  out.normals = vertexNormals(out);
-  return out;
-}
 
 struct Instance {
   const TriangleMesh* mesh;
@@ -134,7 +107,7 @@ const Meshes& meshes() {
     }
     m.armadillo = triangulate(doc->mesh);
     m.armadillo.normals = vertexNormals(m.armadillo);
-    m.armadillo_subdivided = subdivide(subdivide(m.armadillo));
+    m.armadillo_subdivided = bench::subdivide(bench::subdivide(m.armadillo));
     // Both renderers get the meshes in post-transform-cache order with vertices in first-use
     // order (what `tessera render` does to a mesh file, and what any engine does to a static
     // mesh); the file's own order is far from it (median index jump ≈ 4,000 on armadillo).

@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "median_reporter.h"
+#include "subdivide.h"
 #include "tessera/lod/decimate.h"
 #include "tessera/lod/mesh_distance.h"
 #include "tessera/mesh/io/mesh_io.h"
@@ -64,31 +65,6 @@ std::map<std::string, TriangleMesh>& meshes() {
   return m;
 }
 
-// Each triangle into four through its edge midpoints (shared between neighbours).
-TriangleMesh subdivide(const TriangleMesh& in) {
-  TriangleMesh out;
-  out.positions = in.positions;
-  std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
-  auto midpoint = [&](uint32_t a, uint32_t b) {
-    auto key = std::minmax(a, b);
-    auto [it, inserted] = mid.try_emplace({key.first, key.second}, 0);
-    if (inserted) {
-      it->second = uint32_t(out.positions.size());
-      out.positions.push_back((in.positions[a] + in.positions[b]) * 0.5f);
-    }
-    return it->second;
-  };
-  for (size_t t = 0; t < in.triangleCount(); ++t) {
-    uint32_t a = in.indices[3 * t], b = in.indices[3 * t + 1], c = in.indices[3 * t + 2];
-    uint32_t ab = midpoint(a, b), bc = midpoint(b, c), ca = midpoint(c, a);
-    out.addTriangle(a, ab, ca);
-    out.addTriangle(ab, b, bc);
-    out.addTriangle(ca, bc, c);
-    out.addTriangle(ab, bc, ca);
-  }
-  return out;
-}
-
 bool loadMeshes() {
   const char* dir = std::getenv("TESSERA_MESHES");
   std::string root = dir ? dir : "/work/data/meshes";
@@ -100,7 +76,7 @@ bool loadMeshes() {
     }
     meshes()[name] = triangulate(doc->mesh);
   }
-  meshes()["armadillo832k"] = subdivide(subdivide(meshes()["armadillo"]));
+  meshes()["armadillo832k"] = bench::subdivide(bench::subdivide(meshes()["armadillo"]));
   return true;
 }
 

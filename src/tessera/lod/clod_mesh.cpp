@@ -61,9 +61,9 @@ size_t ClodMesh::collapsesForScreenError(double pixels, double distance, double 
 Status measureClodErrors(const TriangleMesh& input, CollapseSequence& sequence) {
   const size_t n = sequence.records.size();
   if (n == 0) return Status::ok();
-  // Measure on a view of the sequence that does not own it: a copy for the levels.
-  auto shared = std::make_shared<const CollapseSequence>(sequence);
-  ClodMesh lod(shared);
+  // The levels read the caller's sequence through a non-owning handle (the aliasing
+  // constructor; no copy); its errors are written only after the last measure.
+  ClodMesh lod(std::shared_ptr<const CollapseSequence>(std::shared_ptr<void>(), &sequence));
   MeshDistanceOptions how;
   how.relative_spacing = 0.01;
   // Levels whose triangle counts fall by 0.7 each step from full detail to the last level.

@@ -41,10 +41,6 @@ struct Quadric {
     double az = xz * p.x + yz * p.y + zz * p.z;
     return p.x * ax + p.y * ay + p.z * az + 2 * (bx * p.x + by * p.y + bz * p.z) + c;
   }
-  // The mean squared plane distance at p: the error of a collapse, squared.
-  double meanError(const Vec3d& p) const {
-    return weight > 0 ? std::max(0.0, eval(p)) / weight : std::max(0.0, eval(p));
-  }
   // The heap's weight: Q(p)/√(area). Garland's plain sum Q(p) grows with the area merged, so
   // a small feature far from its planes (a thin limb) is cheap and goes early; the mean Q/area
   // ignores area, so big smooth regions and small sharp ones cost alike. Between the two, the
@@ -142,9 +138,6 @@ enum EdgeFlags : uint8_t {
   kEdgeStale = 8,    // an endpoint's quadric grew: the weight is a lower bound, recompute it
 };
 
-// Lazy weight increases (see decimate.h); false gives the eager form, for comparison.
-constexpr bool kLazyIncrease = true;
-
 class Decimator {
  public:
   Decimator(const TriangleMesh& mesh, const DecimateOptions& options)
@@ -172,7 +165,7 @@ class Decimator {
       vflags_[edge_[e].v[0]] |= kVertexHasBlocked, vflags_[edge_[e].v[1]] |= kVertexHasBlocked;
     heap_.update(e, kBlockedKey);
   }
-  // sqrt(meanError) at the target, from the key: Q/W = key/√W.
+  // √(Q/W) at the target, the RMS plane distance, from the key: Q/W = key/√W.
   double collapseError(uint32_t e) const {
     double w = vert_[edge_[e].v[0]].q.weight + vert_[edge_[e].v[1]].q.weight;
     return std::sqrt(w > 0 ? double(edge_[e].cost) / std::sqrt(w) : double(edge_[e].cost));
@@ -743,12 +736,8 @@ void Decimator::collapse(uint32_t e) {
     if (edge.flags & kEdgeFixed) continue;
     bool was_blocked = edge.flags & kEdgeBlocked;
     edge.flags &= uint8_t(~kEdgeBlocked);
-    if (kLazyIncrease) {
-      edge.flags |= kEdgeStale;
-      if (!was_blocked) continue;
-    } else {
-      evaluate(f);
-    }
+    edge.flags |= kEdgeStale;  // recomputed when it reaches the root (see decimate.h)
+    if (!was_blocked) continue;
     heap_.update(f, heapKey(f));
     ++stats_.heap_updates;
   }
