@@ -78,17 +78,20 @@ tessera_module(mesh DEPS core geometry)
 target_link_libraries(tessera_mesh PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF
                       nlohmann_json::nlohmann_json)
 target_include_directories(tessera_mesh PRIVATE ${STB_INCLUDE_DIR})
+tessera_module(spatial DEPS core geometry mesh)
 tessera_module(lod DEPS core geometry mesh)
-tessera_module(scene DEPS core geometry mesh lod)
+tessera_module(scene DEPS core geometry mesh spatial lod)
 target_link_libraries(tessera_scene PRIVATE nlohmann_json::nlohmann_json)
 tessera_module(visibility DEPS core geometry mesh scene)
-tessera_module(raster DEPS core geometry mesh scene LIBS hwy::hwy)
+tessera_module(raster DEPS core geometry mesh spatial scene LIBS hwy::hwy)
 target_link_libraries(tessera_raster PRIVATE nlohmann_json::nlohmann_json)
-tessera_module(render DEPS core geometry mesh lod scene visibility raster)
+tessera_module(raytrace DEPS core geometry mesh spatial scene raster LIBS hwy::hwy)
+tessera_module(render DEPS core geometry mesh spatial lod scene visibility raster raytrace)
 tessera_module(collision DEPS core geometry mesh)
 
 # Every module, for the programs at the top (the CLI, benchmarks, fuzzers).
-set(TESSERA_MODULES core geometry mesh lod scene visibility raster render collision)
+set(TESSERA_MODULES core geometry mesh spatial lod scene visibility raster raytrace render
+                    collision)
 
 # Mesa's software OpenGL (OSMesa, libosmesa6-dev): the independent reference of the raster
 # tests (tests/peers) and the llvmpipe peer benchmark; never linked into the library.

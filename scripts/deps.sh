@@ -7,7 +7,7 @@ pkgs=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libtinygltf-dev libtinyobjloader-dev libstb-dev
   libtbb-dev libhwy-dev libfmt-dev
-  libmeshoptimizer-dev libopenscenegraph-dev libosmesa6-dev libfcl-dev libbullet-dev libopenmesh-dev   # peers: benchmarks, tests
+  libmeshoptimizer-dev libopenscenegraph-dev libosmesa6-dev libfcl-dev libbullet-dev libopenmesh-dev libembree-dev   # peers: benchmarks, tests
   clang libclang-rt-14-dev        # fuzzers (TESSERA_FUZZ)
   clang-format
 )

@@ -526,36 +526,8 @@ struct Rasterizer::Impl {
   void expandPrimitives() {
     expanded.resize(calls.size());
     call_indices.resize(calls.size());
-    for (size_t c = 0; c < calls.size(); ++c) {
-      const std::vector<uint32_t>& in = calls[c].mesh->indices;
-      if (calls[c].primitive == Primitive::kTriangles) {
-        call_indices[c] = in;
-        continue;
-      }
-      std::vector<uint32_t>& out = expanded[c];
-      out.clear();
-      const bool strip = calls[c].primitive == Primitive::kTriangleStrip;
-      size_t start = 0;  // first index of the current strip or fan
-      for (size_t i = 0; i < in.size(); ++i) {
-        if (in[i] == kPrimitiveRestart) {
-          start = i + 1;
-          continue;
-        }
-        if (i < start + 2) continue;
-        const size_t k = i - start - 2;  // triangle number within this strip or fan
-        if (strip) {
-          const bool odd = k & 1;
-          out.push_back(in[i - 2 + (odd ? 1 : 0)]);
-          out.push_back(in[i - 1 - (odd ? 1 : 0)]);
-          out.push_back(in[i]);
-        } else {
-          out.push_back(in[start]);
-          out.push_back(in[i - 1]);
-          out.push_back(in[i]);
-        }
-      }
-      call_indices[c] = out;
-    }
+    for (size_t c = 0; c < calls.size(); ++c)
+      call_indices[c] = drawCallTriangles(calls[c], expanded[c]);
   }
 
   // --- 2. set-up and binning ---
@@ -1218,6 +1190,33 @@ thread_local std::vector<uint32_t> Rasterizer::Impl::fill_scratch;
 thread_local Rasterizer::Impl::TileBuffers Rasterizer::Impl::tile_buffers;
 thread_local Rasterizer::Impl::ClassifyScratch Rasterizer::Impl::classify_scratch;
 thread_local Rasterizer::Impl::KernelScratch Rasterizer::Impl::kernel_scratch;
+
+std::span<const uint32_t> drawCallTriangles(const DrawCall& call, std::vector<uint32_t>& storage) {
+  const std::vector<uint32_t>& in = call.mesh->indices;
+  if (call.primitive == Primitive::kTriangles) return in;
+  storage.clear();
+  const bool strip = call.primitive == Primitive::kTriangleStrip;
+  size_t start = 0;  // first index of the current strip or fan
+  for (size_t i = 0; i < in.size(); ++i) {
+    if (in[i] == kPrimitiveRestart) {
+      start = i + 1;
+      continue;
+    }
+    if (i < start + 2) continue;
+    const size_t k = i - start - 2;  // triangle number within this strip or fan
+    if (strip) {
+      const bool odd = k & 1;
+      storage.push_back(in[i - 2 + (odd ? 1 : 0)]);
+      storage.push_back(in[i - 1 - (odd ? 1 : 0)]);
+      storage.push_back(in[i]);
+    } else {
+      storage.push_back(in[start]);
+      storage.push_back(in[i - 1]);
+      storage.push_back(in[i]);
+    }
+  }
+  return storage;
+}
 
 Rasterizer::Rasterizer() : impl_(std::make_unique<Impl>()) {}
 Rasterizer::~Rasterizer() = default;

@@ -97,6 +97,10 @@ struct DrawCall {
   std::span<const RasterLight> lights;
 };
 
+// The triangle list (3 indices per triangle) of a call's primitive: the mesh's indices for
+// kTriangles; strips and fans (kPrimitiveRestart honoured) expanded into `storage`.
+std::span<const uint32_t> drawCallTriangles(const DrawCall& call, std::vector<uint32_t>& storage);
+
 struct RasterOptions {
   Vec3f ambient{0.12f, 0.12f, 0.12f};
   Vec3f background{1, 1, 1};   // linear [0, 1]
