@@ -1,0 +1,703 @@
+// Binned-SAH BVH build, collapse to 4-wide nodes, refit and ray/box queries — seed 000
+// "Optimization structures", seed 004 "Ray casting". See bvh.h.
+#include "tessera/spatial/bvh.h"
+
+#include <tbb/parallel_invoke.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+
+namespace tessera {
+
+namespace {
+
+constexpr int kBins = 16;
+constexpr size_t kParallelThreshold =
+    8192;                         // ranges larger than this build their halves in parallel
+constexpr int kMaxSahDepth = 48;  // deeper, split at the median (bounds the depth)
+constexpr int kStackSize = 256;   // ≥ 3 · depth + 1 of any tree build() makes
+
+float area(const Aabb& b) {
+  if (b.isEmpty()) return 0;
+  const Vec3f e = b.extent();
+  return 2 * (e.x * e.y + e.y * e.z + e.z * e.x);
+}
+
+struct Prim {
+  Aabb box;
+  Vec3f centre;
+};
+
+// The binary tree during the build: a leaf holds refs[first, first + count).
+struct BinNode {
+  Aabb box;
+  uint32_t left = 0, right = 0;   // indices in the same list (inner)
+  uint32_t first = 0, count = 0;  // leaf when count > 0
+};
+
+struct Builder {
+  std::span<const Prim> prims;
+  std::vector<uint32_t>& refs;
+  const BvhOptions& options;
+
+  // Builds refs[begin, end) (box: their union) into `out`, its root at the returned index.
+  uint32_t build(uint32_t begin, uint32_t end, const Aabb& box, int depth,
+                 std::vector<BinNode>& out) {
+    const uint32_t index = uint32_t(out.size());
+    out.push_back({});
+    out[index].box = box;
+    const uint32_t n = end - begin;
+    Aabb centres;
+    for (uint32_t i = begin; i < end; ++i) centres.extend(prims[refs[i]].centre);
+    const Vec3f ext = centres.extent();
+    const int max_leaf = std::clamp(options.max_leaf, 1, 15);
+    int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
+    if (n <= 1 || (ext[axis] <= 0 && n <= uint32_t(max_leaf))) {
+      out[index].first = begin, out[index].count = n;
+      return index;
+    }
+    uint32_t mid = begin;
+    Aabb left_box, right_box;
+    bool median = depth >= kMaxSahDepth || !(ext[axis] > 0);
+    if (!median) {
+      // Binned SAH on every axis with extent.
+      float best_cost = std::numeric_limits<float>::infinity();
+      int best_axis = -1, best_split = 0;
+      for (int a = 0; a < 3; ++a) {
+        if (!(ext[a] > 0)) continue;
+        const float lo = centres.min[a], scale = float(kBins) * (1.0f - 1e-6f) / ext[a];
+        std::array<Aabb, kBins> bin_box;
+        std::array<uint32_t, kBins> bin_n{};
+        for (uint32_t i = begin; i < end; ++i) {
+          const Prim& p = prims[refs[i]];
+          const int b = std::min(kBins - 1, int((p.centre[a] - lo) * scale));
+          bin_box[b].extend(p.box);
+          ++bin_n[b];
+        }
+        // Sweep: right-side areas from the right, then costs from the left.
+        std::array<float, kBins> right_area{};
+        std::array<uint32_t, kBins> right_n{};
+        Aabb acc;
+        uint32_t cnt = 0;
+        for (int b = kBins - 1; b > 0; --b) {
+          acc.extend(bin_box[b]);
+          cnt += bin_n[b];
+          right_area[b] = area(acc), right_n[b] = cnt;
+        }
+        acc = Aabb{};
+        cnt = 0;
+        for (int b = 0; b + 1 < kBins; ++b) {
+          acc.extend(bin_box[b]);
+          cnt += bin_n[b];
+          if (cnt == 0 || right_n[b + 1] == 0) continue;
+          const float cost = area(acc) * float(cnt) + right_area[b + 1] * float(right_n[b + 1]);
+          if (cost < best_cost) best_cost = cost, best_axis = a, best_split = b + 1;
+        }
+      }
+      const float node_area = area(box);
+      const float split_cost =
+          options.traversal_cost +
+          (node_area > 0 ? best_cost / node_area : float(n)) * options.intersection_cost;
+      const float leaf_cost = float(n) * options.intersection_cost;
+      if (best_axis < 0) {
+        median = true;
+      } else if (n <= uint32_t(max_leaf) && leaf_cost <= split_cost) {
+        out[index].first = begin, out[index].count = n;
+        return index;
+      } else {
+        const float lo = centres.min[best_axis];
+        const float scale = float(kBins) * (1.0f - 1e-6f) / ext[best_axis];
+        const uint32_t* split =
+            std::partition(refs.data() + begin, refs.data() + end, [&](uint32_t r) {
+              return std::min(kBins - 1, int((prims[r].centre[best_axis] - lo) * scale)) <
+                     best_split;
+            });
+        mid = uint32_t(split - refs.data());
+        axis = best_axis;
+      }
+    }
+    if (median) {
+      // Median split by centroid along the widest axis, ties by primitive index: always
+      // balanced, so the depth stays O(log n) however the centroids lie.
+      mid = begin + n / 2;
+      std::nth_element(refs.data() + begin, refs.data() + mid, refs.data() + end,
+                       [&](uint32_t a, uint32_t b) {
+                         const float ca = prims[a].centre[axis], cb = prims[b].centre[axis];
+                         return ca < cb || (ca == cb && a < b);
+                       });
+    }
+    for (uint32_t i = begin; i < mid; ++i) left_box.extend(prims[refs[i]].box);
+    for (uint32_t i = mid; i < end; ++i) right_box.extend(prims[refs[i]].box);
+    if (options.parallel && n > kParallelThreshold) {
+      std::vector<BinNode> l, r;
+      tbb::parallel_invoke([&] { build(begin, mid, left_box, depth + 1, l); },
+                           [&] { build(mid, end, right_box, depth + 1, r); });
+      splice(out, l);
+      out[index].left = uint32_t(out.size() - l.size());
+      splice(out, r);
+      out[index].right = uint32_t(out.size() - r.size());
+    } else {
+      const uint32_t left = build(begin, mid, left_box, depth + 1, out);
+      const uint32_t right = build(mid, end, right_box, depth + 1, out);
+      out[index].left = left, out[index].right = right;
+    }
+    return index;
+  }
+
+  // Appends `part` (indices relative to itself) to `out`.
+  static void splice(std::vector<BinNode>& out, const std::vector<BinNode>& part) {
+    const uint32_t offset = uint32_t(out.size());
+    for (BinNode b : part) {
+      if (b.count == 0) b.left += offset, b.right += offset;
+      out.push_back(b);
+    }
+  }
+};
+
+double sahCost(const std::vector<BinNode>& nodes, const BvhOptions& o) {
+  if (nodes.empty()) return 0;
+  const float root = area(nodes[0].box);
+  if (!(root > 0)) return 0;
+  double cost = 0;
+  for (const BinNode& b : nodes)
+    cost += double(area(b.box) / root) *
+            (b.count ? double(b.count) * o.intersection_cost : double(o.traversal_cost));
+  return cost;
+}
+
+int32_t leafRef(uint32_t first, uint32_t count) {
+  return ~int32_t((first << 4) | (count - 1));
+}
+
+void setSlot(BvhNode4& n, int k, const Aabb& b, int32_t ref) {
+  n.lo_x[k] = b.min.x, n.hi_x[k] = b.max.x;
+  n.lo_y[k] = b.min.y, n.hi_y[k] = b.max.y;
+  n.lo_z[k] = b.min.z, n.hi_z[k] = b.max.z;
+  n.child[k] = ref;
+}
+
+void clearSlot(BvhNode4& n, int k) {
+  constexpr float inf = std::numeric_limits<float>::infinity();
+  n.lo_x[k] = n.lo_y[k] = n.lo_z[k] = inf;
+  n.hi_x[k] = n.hi_y[k] = n.hi_z[k] = -inf;
+  n.child[k] = kEmptyChild;
+}
+
+// Emits binary node b (inner) as a 4-wide node at the end of `out`; returns its index.
+int32_t collapse(const std::vector<BinNode>& bin, uint32_t b, std::vector<BvhNode4>& out,
+                 std::vector<int32_t>& parents, int32_t parent, uint32_t depth,
+                 uint32_t& max_depth) {
+  max_depth = std::max(max_depth, depth);
+  std::array<uint32_t, 4> kids{bin[b].left, bin[b].right, 0, 0};
+  int n = 2;
+  while (n < 4) {
+    int best = -1;
+    float best_area = -1;
+    for (int k = 0; k < n; ++k)
+      if (bin[kids[k]].count == 0 && area(bin[kids[k]].box) > best_area)
+        best = k, best_area = area(bin[kids[k]].box);
+    if (best < 0) break;
+    const uint32_t open = kids[best];
+    kids[best] = bin[open].left;
+    kids[n++] = bin[open].right;
+  }
+  const int32_t index = int32_t(out.size());
+  out.push_back({});
+  parents.push_back(parent);
+  for (int k = n; k < 4; ++k) clearSlot(out[index], k);
+  for (int k = 0; k < n; ++k) {
+    const BinNode& c = bin[kids[k]];
+    const int32_t ref = c.count ? leafRef(c.first, c.count)
+                                : collapse(bin, kids[k], out, parents, index, depth + 1, max_depth);
+    setSlot(out[index], k, c.box, ref);
+  }
+  return index;
+}
+
+Aabb triangleBox(const BvhTriangle& t) {
+  Aabb b;
+  b.extend(t.v0);
+  b.extend(t.v1);
+  b.extend(t.v2);
+  return b;
+}
+
+bool finite(const Vec3f& p) {
+  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
+}
+
+// Slab test of the ray against the four boxes of n: entry distances in t0, a bit per box hit
+// within [t_min, t_max]. The far distance is widened by 2 ulp-ish (Ize 2013) so a ray through
+// an edge shared by two boxes enters at least one.
+inline unsigned slabs4(const BvhNode4& n, const PreparedRay& r, float t_min, float t_max,
+                       float t0[4]) {
+  const float ox = r.origin.x, oy = r.origin.y, oz = r.origin.z;
+  const float ix = r.inv_direction.x, iy = r.inv_direction.y, iz = r.inv_direction.z;
+  const bool nx = ix < 0, ny = iy < 0, nz = iz < 0;
+  const float* nxp = nx ? n.hi_x : n.lo_x;
+  const float* fxp = nx ? n.lo_x : n.hi_x;
+  const float* nyp = ny ? n.hi_y : n.lo_y;
+  const float* fyp = ny ? n.lo_y : n.hi_y;
+  const float* nzp = nz ? n.hi_z : n.lo_z;
+  const float* fzp = nz ? n.lo_z : n.hi_z;
+  float near[4], far[4];
+  for (int k = 0; k < 4; ++k) {
+    const float a = (nxp[k] - ox) * ix, b = (nyp[k] - oy) * iy, c = (nzp[k] - oz) * iz;
+    const float d = (fxp[k] - ox) * ix, e = (fyp[k] - oy) * iy, f = (fzp[k] - oz) * iz;
+    float tn = a > b ? a : b;
+    tn = tn > c ? tn : c;
+    tn = tn > t_min ? tn : t_min;
+    float tf = d < e ? d : e;
+    tf = tf < f ? tf : f;
+    tf = tf * 1.00000024f;
+    tf = tf < t_max ? tf : t_max;
+    near[k] = tn, far[k] = tf;
+  }
+  unsigned mask = 0;
+  for (int k = 0; k < 4; ++k) {
+    t0[k] = near[k];
+    mask |= unsigned(near[k] <= far[k]) << k;
+  }
+  return mask;
+}
+
+struct StackEntry {
+  int32_t ref;
+  float t;
+};
+
+// Pushes the children of n in `mask` so the nearest is popped first.
+inline void pushChildren(const BvhNode4& n, unsigned mask, const float t0[4], StackEntry* stack,
+                         int& sp) {
+  StackEntry hit[4];
+  int count = 0;
+  for (; mask; mask &= mask - 1) {
+    const int k = __builtin_ctz(mask);
+    StackEntry e{n.child[k], t0[k]};
+    int j = count++;
+    while (j > 0 && hit[j - 1].t < e.t) hit[j] = hit[j - 1], --j;  // far first
+    hit[j] = e;
+  }
+  for (int k = 0; k < count; ++k) stack[sp++] = hit[k];
+}
+
+}  // namespace
+
+PreparedRay::PreparedRay(const Ray& ray) : origin(ray.origin), direction(ray.direction) {
+  const Vec3f& d = direction;
+  auto inv = [](float x) {
+    // 1/x, with a huge finite value of the right sign for 0 so 0 · inv is never NaN.
+    if (std::abs(x) < 1e-30f) return std::signbit(x) ? -1e30f : 1e30f;
+    return 1.0f / x;
+  };
+  inv_direction = {inv(d.x), inv(d.y), inv(d.z)};
+  const float ax = std::abs(d.x), ay = std::abs(d.y), az = std::abs(d.z);
+  kz = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2);
+  kx = (kz + 1) % 3;
+  ky = (kx + 1) % 3;
+  if (d[kz] < 0) std::swap(kx, ky);  // keep the winding, so U, V, W keep their signs
+  if (d[kz] != 0) {
+    sx = d[kx] / d[kz];
+    sy = d[ky] / d[kz];
+    sz = 1.0f / d[kz];
+  }
+}
+
+bool intersectTriangle(const PreparedRay& r, const BvhTriangle& tri, float t_min, float t_max,
+                       RayHit& hit) {
+  const Vec3f a = tri.v0 - r.origin, b = tri.v1 - r.origin, c = tri.v2 - r.origin;
+  const float ax = a[r.kx] - r.sx * a[r.kz], ay = a[r.ky] - r.sy * a[r.kz];
+  const float bx = b[r.kx] - r.sx * b[r.kz], by = b[r.ky] - r.sy * b[r.kz];
+  const float cx = c[r.kx] - r.sx * c[r.kz], cy = c[r.ky] - r.sy * c[r.kz];
+  float u = cx * by - cy * bx;
+  float v = ax * cy - ay * cx;
+  float w = bx * ay - by * ax;
+  if (u == 0 || v == 0 || w == 0) {
+    // On an edge in float: decide it in double, as Woop et al. do.
+    u = float(double(cx) * double(by) - double(cy) * double(bx));
+    v = float(double(ax) * double(cy) - double(ay) * double(cx));
+    w = float(double(bx) * double(ay) - double(by) * double(ax));
+  }
+  if ((u < 0 || v < 0 || w < 0) && (u > 0 || v > 0 || w > 0)) return false;
+  const float det = u + v + w;
+  if (det == 0) return false;
+  const float az = r.sz * a[r.kz], bz = r.sz * b[r.kz], cz = r.sz * c[r.kz];
+  const float t = (u * az + v * bz + w * cz) / det;
+  if (!(t >= t_min && t <= t_max)) return false;
+  if (t > hit.t || (t == hit.t && tri.id >= hit.triangle)) return false;
+  const float inv = 1.0f / det;
+  hit.t = t;
+  hit.triangle = tri.id;
+  hit.u = v * inv;
+  hit.v = w * inv;
+  return true;
+}
+
+Expected<TriangleBvh> TriangleBvh::build(std::span<const Vec3f> positions,
+                                         std::span<const uint32_t> indices,
+                                         const BvhOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (indices.size() % 3 != 0)
+    return Status::errorf("BVH: {} indices is not a whole number of triangles", indices.size());
+  const size_t n = indices.size() / 3;
+  if (n >= (size_t(1) << 27))
+    return Status::errorf("BVH: {} triangles exceeds the limit of 2^27", n);
+  TriangleBvh bvh;
+  bvh.triangles_.resize(n);
+  std::vector<Prim> prims(n);
+  for (size_t t = 0; t < n; ++t) {
+    const uint32_t i0 = indices[3 * t], i1 = indices[3 * t + 1], i2 = indices[3 * t + 2];
+    if (i0 >= positions.size() || i1 >= positions.size() || i2 >= positions.size())
+      return Status::errorf("BVH: triangle {} has a vertex index out of range (of {} vertices)", t,
+                            positions.size());
+    BvhTriangle& tri = bvh.triangles_[t];
+    tri = {positions[i0], positions[i1], positions[i2], uint32_t(t)};
+    if (!finite(tri.v0) || !finite(tri.v1) || !finite(tri.v2))
+      return Status::errorf("BVH: triangle {} has a non-finite vertex coordinate", t);
+    prims[t].box = triangleBox(tri);
+    prims[t].centre = prims[t].box.center();
+    bvh.bounds_.extend(prims[t].box);
+  }
+  bvh.indices_.assign(indices.begin(), indices.end());
+  if (n == 0) return bvh;
+  std::vector<uint32_t> refs(n);
+  for (size_t t = 0; t < n; ++t) refs[t] = uint32_t(t);
+  std::vector<BinNode> bin;
+  bin.reserve(2 * n / std::max(1, options.max_leaf) + 16);
+  Builder builder{prims, refs, options};
+  builder.build(0, uint32_t(n), bvh.bounds_, 0, bin);
+  bvh.stats_.sah_cost = sahCost(bin, options);
+  // Triangles in leaf order.
+  std::vector<BvhTriangle> ordered(n);
+  for (size_t i = 0; i < n; ++i) ordered[i] = bvh.triangles_[refs[i]];
+  bvh.triangles_ = std::move(ordered);
+  uint32_t depth = 0;
+  if (bin[0].count) {
+    bvh.root_ = leafRef(bin[0].first, bin[0].count);
+  } else {
+    bvh.nodes_.reserve(bin.size() / 2 + 1);
+    bvh.root_ = collapse(bin, 0, bvh.nodes_, bvh.parents_, -1, 1, depth);
+  }
+  bvh.stats_.nodes = uint32_t(bvh.nodes_.size());
+  for (const BinNode& b : bin) bvh.stats_.leaves += b.count > 0;
+  bvh.stats_.depth = depth;
+  bvh.stats_.build_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return bvh;
+}
+
+RayHit TriangleBvh::intersect(const Ray& ray, float t_min, float t_max) const {
+  return intersect(PreparedRay(ray), t_min, t_max);
+}
+
+RayHit TriangleBvh::intersect(const PreparedRay& r, float t_min, float t_max) const {
+  RayHit hit;
+  if (root_ == kEmptyChild) return hit;
+  StackEntry stack[kStackSize];
+  int sp = 0;
+  stack[sp++] = {root_, t_min};
+  float best = t_max;
+  while (sp > 0) {
+    const StackEntry e = stack[--sp];
+    if (e.t > best) continue;
+    if (e.ref >= 0) {
+      const BvhNode4& n = nodes_[size_t(e.ref)];
+      float t0[4];
+      const unsigned mask = slabs4(n, r, t_min, best, t0);
+      if (mask) pushChildren(n, mask, t0, stack, sp);
+    } else {
+      const uint32_t packed = uint32_t(~e.ref);
+      const uint32_t first = packed >> 4, count = (packed & 15) + 1;
+      for (uint32_t i = first; i < first + count; ++i)
+        if (intersectTriangle(r, triangles_[i], t_min, best, hit)) best = hit.t;
+    }
+  }
+  return hit;
+}
+
+bool TriangleBvh::occluded(const Ray& ray, float t_min, float t_max) const {
+  if (root_ == kEmptyChild) return false;
+  const PreparedRay r(ray);
+  StackEntry stack[kStackSize];
+  int sp = 0;
+  stack[sp++] = {root_, t_min};
+  while (sp > 0) {
+    const StackEntry e = stack[--sp];
+    if (e.ref >= 0) {
+      const BvhNode4& n = nodes_[size_t(e.ref)];
+      float t0[4];
+      unsigned mask = slabs4(n, r, t_min, t_max, t0);
+      for (; mask; mask &= mask - 1) stack[sp++] = {n.child[__builtin_ctz(mask)], 0};
+    } else {
+      const uint32_t packed = uint32_t(~e.ref);
+      const uint32_t first = packed >> 4, count = (packed & 15) + 1;
+      for (uint32_t i = first; i < first + count; ++i) {
+        RayHit h;
+        if (intersectTriangle(r, triangles_[i], t_min, t_max, h)) return true;
+      }
+    }
+  }
+  return false;
+}
+
+void TriangleBvh::intersectAll(const Ray& ray, float t_min, float t_max,
+                               std::vector<RayHit>& out) const {
+  out.clear();
+  if (root_ == kEmptyChild) return;
+  const PreparedRay r(ray);
+  StackEntry stack[kStackSize];
+  int sp = 0;
+  stack[sp++] = {root_, t_min};
+  while (sp > 0) {
+    const StackEntry e = stack[--sp];
+    if (e.ref >= 0) {
+      const BvhNode4& n = nodes_[size_t(e.ref)];
+      float t0[4];
+      unsigned mask = slabs4(n, r, t_min, t_max, t0);
+      for (; mask; mask &= mask - 1) stack[sp++] = {n.child[__builtin_ctz(mask)], 0};
+    } else {
+      const uint32_t packed = uint32_t(~e.ref);
+      const uint32_t first = packed >> 4, count = (packed & 15) + 1;
+      for (uint32_t i = first; i < first + count; ++i) {
+        RayHit h;
+        if (intersectTriangle(r, triangles_[i], t_min, t_max, h)) out.push_back(h);
+      }
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const RayHit& a, const RayHit& b) {
+    return a.t < b.t || (a.t == b.t && a.triangle < b.triangle);
+  });
+}
+
+void TriangleBvh::overlapping(const Aabb& box, std::vector<uint32_t>& out) const {
+  out.clear();
+  if (root_ == kEmptyChild) return;
+  int32_t stack[kStackSize];
+  int sp = 0;
+  stack[sp++] = root_;
+  while (sp > 0) {
+    const int32_t ref = stack[--sp];
+    if (ref >= 0) {
+      const BvhNode4& n = nodes_[size_t(ref)];
+      for (int k = 0; k < 4; ++k)
+        if (n.child[k] != kEmptyChild && n.lo_x[k] <= box.max.x && box.min.x <= n.hi_x[k] &&
+            n.lo_y[k] <= box.max.y && box.min.y <= n.hi_y[k] && n.lo_z[k] <= box.max.z &&
+            box.min.z <= n.hi_z[k])
+          stack[sp++] = n.child[k];
+    } else {
+      const uint32_t packed = uint32_t(~ref);
+      const uint32_t first = packed >> 4, count = (packed & 15) + 1;
+      for (uint32_t i = first; i < first + count; ++i)
+        if (triangleBox(triangles_[i]).overlaps(box)) out.push_back(triangles_[i].id);
+    }
+  }
+  std::sort(out.begin(), out.end());
+}
+
+Status TriangleBvh::refit(std::span<const Vec3f> positions) {
+  for (const uint32_t i : indices_)
+    if (i >= positions.size())
+      return Status::errorf("BVH refit: {} positions for a mesh indexing vertex {}",
+                            positions.size(), i);
+  for (BvhTriangle& t : triangles_) {
+    const uint32_t* idx = indices_.data() + 3 * size_t(t.id);
+    t.v0 = positions[idx[0]], t.v1 = positions[idx[1]], t.v2 = positions[idx[2]];
+    if (!finite(t.v0) || !finite(t.v1) || !finite(t.v2))
+      return Status::errorf("BVH refit: triangle {} has a non-finite vertex coordinate", t.id);
+  }
+  auto leafBox = [&](int32_t ref) {
+    const uint32_t packed = uint32_t(~ref);
+    const uint32_t first = packed >> 4, count = (packed & 15) + 1;
+    Aabb b;
+    for (uint32_t i = first; i < first + count; ++i) b.extend(triangleBox(triangles_[i]));
+    return b;
+  };
+  auto nodeBox = [&](const BvhNode4& n) {
+    Aabb b;
+    for (int k = 0; k < 4; ++k)
+      if (n.child[k] != kEmptyChild) {
+        b.extend(Vec3f{n.lo_x[k], n.lo_y[k], n.lo_z[k]});
+        b.extend(Vec3f{n.hi_x[k], n.hi_y[k], n.hi_z[k]});
+      }
+    return b;
+  };
+  // Children come after their parent in the array: a reverse pass sees them first.
+  for (size_t i = nodes_.size(); i-- > 0;) {
+    BvhNode4& n = nodes_[i];
+    for (int k = 0; k < 4; ++k) {
+      if (n.child[k] == kEmptyChild) continue;
+      setSlot(n, k, n.child[k] < 0 ? leafBox(n.child[k]) : nodeBox(nodes_[size_t(n.child[k])]),
+              n.child[k]);
+    }
+  }
+  bounds_ = Aabb{};
+  if (!nodes_.empty())
+    bounds_ = nodeBox(nodes_[0]);
+  else if (root_ != kEmptyChild)
+    bounds_ = leafBox(root_);
+  return Status::ok();
+}
+
+// ---- two-level hierarchy ----
+
+namespace {
+
+Aabb worldBox(const BvhInstance& inst) {
+  const Aabb b = inst.bvh->bounds();
+  Aabb out;
+  if (b.isEmpty()) return out;
+  for (int k = 0; k < 8; ++k)
+    out.extend(inst.world.applyPoint(
+        {k & 1 ? b.max.x : b.min.x, k & 2 ? b.max.y : b.min.y, k & 4 ? b.max.z : b.min.z}));
+  return out;
+}
+
+bool rayBox(const PreparedRay& r, const Aabb& b, float t_min, float t_max) {
+  for (int a = 0; a < 3; ++a) {
+    float t0 = (b.min[a] - r.origin[a]) * r.inv_direction[a];
+    float t1 = (b.max[a] - r.origin[a]) * r.inv_direction[a];
+    if (t0 > t1) std::swap(t0, t1);
+    t_min = std::max(t_min, t0);
+    t_max = std::min(t_max, t1 * 1.00000024f);
+    if (t_min > t_max) return false;
+  }
+  return true;
+}
+
+Ray toLocal(const BvhInstance& inst, const Ray& ray) {
+  const Transform inv = inst.world.inverse();
+  return {inv.applyPoint(ray.origin), inv.applyVector(ray.direction)};
+}
+
+}  // namespace
+
+Expected<InstanceBvh> InstanceBvh::build(std::span<const BvhInstance> instances) {
+  InstanceBvh tlas;
+  tlas.instances_.assign(instances.begin(), instances.end());
+  std::vector<Aabb> boxes(instances.size());
+  for (size_t i = 0; i < instances.size(); ++i) {
+    const BvhInstance& inst = instances[i];
+    if (!inst.bvh) return Status::errorf("instance {} has no BVH", i);
+    if (!(inst.world.scale > 0) || !std::isfinite(inst.world.scale))
+      return Status::errorf("instance {} has scale {} (must be finite and > 0)", i,
+                            inst.world.scale);
+    boxes[i] = worldBox(inst);
+  }
+  if (instances.empty()) return tlas;
+  std::vector<uint32_t> refs(instances.size());
+  for (size_t i = 0; i < refs.size(); ++i) refs[i] = uint32_t(i);
+  // Median split along the widest axis of the centres (instances are few; the tree is
+  // balanced, so its depth is ⌈log2 n⌉ + 1).
+  struct Task {
+    uint32_t begin, end;
+    int32_t node;
+  };
+  tlas.nodes_.push_back({});
+  std::vector<Task> tasks{{0, uint32_t(refs.size()), 0}};
+  while (!tasks.empty()) {
+    const Task t = tasks.back();
+    tasks.pop_back();
+    Aabb box, centres;
+    for (uint32_t i = t.begin; i < t.end; ++i) {
+      box.extend(boxes[refs[i]]);
+      if (!boxes[refs[i]].isEmpty()) centres.extend(boxes[refs[i]].center());
+    }
+    tlas.nodes_[size_t(t.node)].box = box;
+    if (t.end - t.begin == 1) {
+      tlas.nodes_[size_t(t.node)].instance = refs[t.begin];
+      continue;
+    }
+    const Vec3f e = centres.isEmpty() ? Vec3f{0, 0, 0} : centres.extent();
+    const int axis = e.x >= e.y && e.x >= e.z ? 0 : (e.y >= e.z ? 1 : 2);
+    const uint32_t mid = t.begin + (t.end - t.begin) / 2;
+    std::nth_element(refs.begin() + t.begin, refs.begin() + mid, refs.begin() + t.end,
+                     [&](uint32_t a, uint32_t b) {
+                       const float ca = boxes[a].isEmpty() ? 0 : boxes[a].center()[axis];
+                       const float cb = boxes[b].isEmpty() ? 0 : boxes[b].center()[axis];
+                       return ca < cb || (ca == cb && a < b);
+                     });
+    const int32_t left = int32_t(tlas.nodes_.size());
+    tlas.nodes_.push_back({});
+    tlas.nodes_.push_back({});
+    tlas.nodes_[size_t(t.node)].left = left;
+    tlas.nodes_[size_t(t.node)].right = left + 1;
+    tasks.push_back({t.begin, mid, left});
+    tasks.push_back({mid, t.end, left + 1});
+  }
+  return tlas;
+}
+
+InstanceHit InstanceBvh::intersect(const Ray& world_ray, float t_min, float t_max) const {
+  InstanceHit best;
+  best.hit.t = t_max;
+  if (nodes_.empty()) return InstanceHit{};
+  const PreparedRay r(world_ray);
+  std::vector<int32_t> stack{0};
+  while (!stack.empty()) {
+    const Node& n = nodes_[size_t(stack.back())];
+    stack.pop_back();
+    if (!rayBox(r, n.box, t_min, best.hit.t)) continue;
+    if (n.instance == kNoHit) {
+      stack.push_back(n.left);
+      stack.push_back(n.right);
+      continue;
+    }
+    const RayHit h = instances_[n.instance].bvh->intersect(
+        toLocal(instances_[n.instance], world_ray), t_min, best.hit.t);
+    if (h.hit() && (h.t < best.hit.t || best.instance == kNoHit ||
+                    (h.t == best.hit.t && n.instance < best.instance)))
+      best.hit = h, best.instance = n.instance;
+  }
+  if (best.instance == kNoHit) return InstanceHit{};
+  return best;
+}
+
+bool InstanceBvh::occluded(const Ray& world_ray, float t_min, float t_max) const {
+  if (nodes_.empty()) return false;
+  const PreparedRay r(world_ray);
+  std::vector<int32_t> stack{0};
+  while (!stack.empty()) {
+    const Node& n = nodes_[size_t(stack.back())];
+    stack.pop_back();
+    if (!rayBox(r, n.box, t_min, t_max)) continue;
+    if (n.instance == kNoHit) {
+      stack.push_back(n.left);
+      stack.push_back(n.right);
+    } else if (instances_[n.instance].bvh->occluded(toLocal(instances_[n.instance], world_ray),
+                                                    t_min, t_max)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+void InstanceBvh::intersectAll(const Ray& world_ray, float t_min, float t_max,
+                               std::vector<InstanceHit>& out) const {
+  out.clear();
+  if (nodes_.empty()) return;
+  const PreparedRay r(world_ray);
+  std::vector<int32_t> stack{0};
+  std::vector<RayHit> hits;
+  while (!stack.empty()) {
+    const Node& n = nodes_[size_t(stack.back())];
+    stack.pop_back();
+    if (!rayBox(r, n.box, t_min, t_max)) continue;
+    if (n.instance == kNoHit) {
+      stack.push_back(n.left);
+      stack.push_back(n.right);
+      continue;
+    }
+    instances_[n.instance].bvh->intersectAll(toLocal(instances_[n.instance], world_ray), t_min,
+                                             t_max, hits);
+    for (const RayHit& h : hits) out.push_back({h, n.instance});
+  }
+  std::sort(out.begin(), out.end(), [](const InstanceHit& a, const InstanceHit& b) {
+    if (a.hit.t != b.hit.t) return a.hit.t < b.hit.t;
+    if (a.instance != b.instance) return a.instance < b.instance;
+    return a.hit.triangle < b.hit.triangle;
+  });
+}
+
+}  // namespace tessera

@@ -1,0 +1,178 @@
+// Bounding-volume hierarchy over triangles, and a top-level BVH over instances — seed 000
+// "Optimization structures" (hierarchies of bounding volumes; comparison with the octree and
+// kd-tree), seed 002 §8 (picking through bounding volumes) and seed 004 "Ray casting" (the
+// closest intersection along the ray from the centre of projection through a pixel).
+//
+// Build: top-down, binned surface-area heuristic (kBins bins per axis over the centroid bounds;
+// the split minimising C_trav + Σ area(child)/area(node) · n(child) · C_isect, or a leaf when
+// that does not pay or ≤ max_leaf triangles remain). The two halves of large ranges are built
+// in parallel, each into its own node list spliced in a fixed order, so the tree — and every
+// query answer — is the same on any thread count. The binary tree is then collapsed into a
+// 4-wide tree (each node opens its largest-area children until it has four), stored as a
+// compact array of 128-byte nodes with the children's boxes in structure-of-arrays form, so a
+// ray tests four boxes in one pass of four-lane arithmetic.
+//
+// Queries: closest hit and any hit of a ray (watertight ray/triangle test of Woop, Benthin and
+// Wald 2013: no ray passes between two triangles sharing an edge; ties in t broken by the
+// smaller triangle id, so the answer does not depend on the traversal order), and the
+// triangles whose boxes overlap a box. refit() recomputes every box for moved vertices (a
+// deforming mesh of the same connectivity) in O(n), bottom-up.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+#include "tessera/core/error.h"
+#include "tessera/core/transform.h"
+#include "tessera/core/vec.h"
+#include "tessera/geometry/aabb.h"
+#include "tessera/geometry/ray.h"
+#include "tessera/mesh/polygon_mesh.h"
+
+namespace tessera {
+
+inline constexpr uint32_t kNoHit = UINT32_MAX;
+
+struct BvhOptions {
+  int max_leaf = 4;             // triangles per leaf at most (1..15)
+  float traversal_cost = 1.0f;  // SAH cost of visiting a node, in triangle tests
+  float intersection_cost = 1.0f;
+  bool parallel = true;  // build the halves of large ranges on several threads (same tree)
+};
+
+// A hit: parameter t along the ray, the triangle (index into the mesh's triangles) and the
+// barycentrics of the point, p = (1 − u − v)·v0 + u·v1 + v·v2.
+struct RayHit {
+  float t = std::numeric_limits<float>::infinity();
+  uint32_t triangle = kNoHit;
+  float u = 0, v = 0;
+  bool hit() const { return triangle != kNoHit; }
+};
+
+// A ray prepared for the watertight test: the axis permutation and shear of Woop et al. and
+// the reciprocal direction for the slab tests.
+struct PreparedRay {
+  Vec3f origin, direction, inv_direction;
+  int kx = 0, ky = 1, kz = 2;
+  float sx = 0, sy = 0, sz = 1;
+  explicit PreparedRay(const Ray& ray);
+};
+
+struct BvhStats {
+  uint32_t nodes = 0;   // 4-wide nodes
+  uint32_t leaves = 0;  // leaf slots
+  uint32_t depth = 0;   // of the 4-wide tree
+  double sah_cost = 0;  // of the binary tree, relative to one triangle test
+  double build_ms = 0;
+};
+
+// One 4-wide node: the boxes of up to four children and their references. A child reference
+// ≥ 0 is an inner node; a negative one is a leaf, ~ref = (first triangle << 4) | (count − 1);
+// kEmptyChild marks an unused slot (its box is empty, so no ray enters it).
+struct alignas(64) BvhNode4 {
+  float lo_x[4], hi_x[4], lo_y[4], hi_y[4], lo_z[4], hi_z[4];
+  int32_t child[4];
+  uint32_t pad[4];
+};
+inline constexpr int32_t kEmptyChild = std::numeric_limits<int32_t>::min();
+
+// Triangles in leaf order: corners and the original triangle id.
+struct BvhTriangle {
+  Vec3f v0, v1, v2;
+  uint32_t id;
+};
+
+class TriangleBvh {
+ public:
+  TriangleBvh() = default;
+
+  // Errors: an index out of range, a non-finite coordinate of a referenced vertex, more than
+  // 2^27 triangles.
+  static Expected<TriangleBvh> build(std::span<const Vec3f> positions,
+                                     std::span<const uint32_t> indices,
+                                     const BvhOptions& options = {});
+  static Expected<TriangleBvh> build(const TriangleMesh& mesh, const BvhOptions& options = {}) {
+    return build(mesh.positions, mesh.indices, options);
+  }
+
+  // Closest hit with t in [t_min, t_max] (none: hit() false).
+  RayHit intersect(const Ray& ray, float t_min = 0,
+                   float t_max = std::numeric_limits<float>::infinity()) const;
+  RayHit intersect(const PreparedRay& ray, float t_min, float t_max) const;
+  // Whether any triangle is hit with t in [t_min, t_max] (shadow rays; stops at the first).
+  bool occluded(const Ray& ray, float t_min = 0,
+                float t_max = std::numeric_limits<float>::infinity()) const;
+  // Every hit along the ray with t in [t_min, t_max], sorted by t then triangle id.
+  void intersectAll(const Ray& ray, float t_min, float t_max, std::vector<RayHit>& out) const;
+
+  // Triangles whose (exact, triangle) bounding box overlaps `box`, sorted by id.
+  void overlapping(const Aabb& box, std::vector<uint32_t>& out) const;
+
+  // New positions for the same vertices (the indices given to build()): every box recomputed.
+  // Errors: a size mismatch or a non-finite coordinate.
+  Status refit(std::span<const Vec3f> positions);
+
+  Aabb bounds() const { return bounds_; }
+  size_t triangleCount() const { return triangles_.size(); }
+  const BvhStats& stats() const { return stats_; }
+  std::span<const BvhNode4> nodes() const { return nodes_; }
+  std::span<const BvhTriangle> triangles() const { return triangles_; }
+  // The root reference (an inner node 0, or a leaf for a tree of ≤ max_leaf triangles;
+  // kEmptyChild for an empty tree).
+  int32_t root() const { return root_; }
+
+ private:
+  std::vector<BvhNode4> nodes_;
+  std::vector<BvhTriangle> triangles_;
+  std::vector<uint32_t> indices_;  // the build's index list (for refit)
+  std::vector<int32_t> parents_;   // parent node of each node (−1 for the root), for refit
+  Aabb bounds_;
+  int32_t root_ = kEmptyChild;
+  BvhStats stats_;
+};
+
+// The watertight ray/triangle test on a prepared ray: a hit with t in [t_min, t_max] updates
+// `hit` when it is nearer, or as near with a smaller id. Returns whether it updated.
+bool intersectTriangle(const PreparedRay& ray, const BvhTriangle& tri, float t_min, float t_max,
+                       RayHit& hit);
+
+// Two-level hierarchy: a BVH over instances, each a TriangleBvh placed by a ⟨sR∣T⟩ transform
+// (instancing: many instances may share one mesh BVH, which must outlive this object).
+struct BvhInstance {
+  const TriangleBvh* bvh = nullptr;
+  Transform world;  // model → world; s > 0
+  uint32_t id = 0;  // the caller's (e.g. a scene node id)
+};
+
+struct InstanceHit {
+  RayHit hit;                  // t along the world ray (transforms preserve t)
+  uint32_t instance = kNoHit;  // index into the instances given to build()
+};
+
+class InstanceBvh {
+ public:
+  static Expected<InstanceBvh> build(std::span<const BvhInstance> instances);
+  InstanceHit intersect(const Ray& world_ray, float t_min = 0,
+                        float t_max = std::numeric_limits<float>::infinity()) const;
+  bool occluded(const Ray& world_ray, float t_min = 0,
+                float t_max = std::numeric_limits<float>::infinity()) const;
+  // Every hit of every instance, sorted by t, then instance, then triangle.
+  void intersectAll(const Ray& world_ray, float t_min, float t_max,
+                    std::vector<InstanceHit>& out) const;
+  std::span<const BvhInstance> instances() const { return instances_; }
+
+ private:
+  // The instances' world boxes in a TriangleBvh-like binary tree: nodes with a box and either
+  // two children or one instance.
+  struct Node {
+    Aabb box;
+    int32_t left = -1, right = -1;  // inner node children
+    uint32_t instance = kNoHit;     // leaf
+  };
+  std::vector<BvhInstance> instances_;
+  std::vector<Node> nodes_;
+};
+
+}  // namespace tessera
