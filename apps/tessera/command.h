@@ -6,6 +6,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "tessera/core/error.h"
+#include "tessera/geometry/sphere.h"
+#include "tessera/scene/camera.h"
+
 #include <functional>
 #include <string>
 #include <utility>
@@ -30,6 +34,13 @@ std::pair<int, int> parseImageSize(const std::string& text, int max_side);
 void addCameraOptions(CLI::App& sub, std::vector<float>& eye, std::vector<float>& target,
                       std::vector<float>& up, float& fovy);
 
+// The camera of a subcommand that views one mesh or scene with the render camera flags: with
+// --eye/--target a look-at camera (near/far from `bounds`), else the bounds framed as `render`
+// frames them (render/framing.h). UsageError for --eye without --target or a non-finite value.
+Expected<Camera> cameraFromFlags(const std::vector<float>& eye, const std::vector<float>& target,
+                                 const std::vector<float>& up, float fovy, int width, int height,
+                                 const Sphere& bounds);
+
 // Each subcommand adds itself to the app and returns the action to run when it was chosen.
 // The action returns the exit status; it may throw UsageError.
 using Action = std::function<int()>;
@@ -43,5 +54,7 @@ Action addDraw2d(CLI::App& app);
 Action addCollide(CLI::App& app);
 Action addLod(CLI::App& app);
 Action addSimplify(CLI::App& app);
+Action addRaycast(CLI::App& app);
+Action addPick(CLI::App& app);
 
 }  // namespace tessera::cli

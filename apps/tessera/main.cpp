@@ -1,12 +1,14 @@
 // tessera — the command line of the Tessera engine core. One file per subcommand.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "command.h"
+#include "tessera/render/framing.h"
 
 namespace tessera::cli {
 
@@ -28,6 +30,21 @@ void addCameraOptions(CLI::App& sub, std::vector<float>& eye, std::vector<float>
   sub.add_option("--fovy", fovy, "Vertical field of view, degrees")
       ->check(CLI::Range(0.01f, 179.0f))
       ->capture_default_str();
+}
+
+Expected<Camera> cameraFromFlags(const std::vector<float>& eye, const std::vector<float>& target,
+                                 const std::vector<float>& up, float fovy, int width, int height,
+                                 const Sphere& bounds) {
+  if (eye.empty() != target.empty()) throw UsageError{"--eye and --target go together"};
+  auto vec = [](const std::vector<float>& v, const char* name) {
+    for (float c : v)
+      if (!std::isfinite(c)) throw UsageError{fmt::format("{}: {} is not finite", name, c)};
+    return Vec3f{v[0], v[1], v[2]};
+  };
+  if (eye.empty()) return frameBounds(bounds, width, height, fovy);
+  const Vec3f u = up.empty() ? Vec3f{0, 1, 0} : vec(up, "--up");
+  return cameraFromLookAt(vec(eye, "--eye"), vec(target, "--target"), u, fovy, width, height, {},
+                          {}, bounds);
 }
 
 }  // namespace tessera::cli
@@ -53,6 +70,8 @@ int main(int argc, char** argv) {
   add(addCollide);
   add(addLod);
   add(addSimplify);
+  add(addRaycast);
+  add(addPick);
 
   try {
     app.parse(argc, argv);
