@@ -78,7 +78,7 @@ tessera_module(mesh DEPS core geometry)
 target_link_libraries(tessera_mesh PRIVATE tinyobjloader::tinyobjloader TinyGLTF::TinyGLTF
                       nlohmann_json::nlohmann_json)
 target_include_directories(tessera_mesh PRIVATE ${STB_INCLUDE_DIR})
-tessera_module(spatial DEPS core geometry mesh)
+tessera_module(spatial DEPS core geometry mesh LIBS hwy::hwy)
 tessera_module(lod DEPS core geometry mesh)
 tessera_module(scene DEPS core geometry mesh spatial lod)
 target_link_libraries(tessera_scene PRIVATE nlohmann_json::nlohmann_json)

@@ -74,6 +74,44 @@ TEST(Bvh, ClosestAndAnyHitEqualBruteForce) {
   }
 }
 
+TEST(Bvh, PacketsAndScalarReferenceGiveTheSameBits) {
+  // Packets of neighbouring rays (coherent) and of random rays (mixed permutations: traced one
+  // by one), against single rays through the SIMD kernel and the scalar reference.
+  const TriangleMesh m = geodesicSphere(1, 4).value();
+  const TriangleBvh bvh = TriangleBvh::build(m).value();
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> u(-1, 1);
+  int coherent = 0, hits = 0;
+  for (int p = 0; p < 400; ++p) {
+    RayPacket16 packet;
+    Ray rays[16];
+    const Vec3f eye{u(rng) * 3, u(rng) * 3, 4};
+    for (int k = 0; k < 16; ++k) {
+      rays[k] = p % 4 == 3 ? randomRay(rng)
+                           : Ray{eye, Vec3f{u(rng) * 0.05f + float(k % 4) * 0.02f - eye.x * 0.2f,
+                                            float(k / 4) * 0.02f - eye.y * 0.2f, -1}};
+      packet.set(k, rays[k]);
+    }
+    packet.count = p % 7 == 0 ? 11 : 16;
+    packet.prepare();
+    coherent += packet.coherent;
+    RayHit got[16];
+    bvh.intersect(packet, got);
+    for (int k = 0; k < packet.count; ++k) {
+      const RayHit one = bvh.intersect(rays[k]);
+      const RayHit ref = bvh.intersectScalar(rays[k]);
+      ASSERT_EQ(got[k].triangle, one.triangle) << p << " " << k;
+      ASSERT_EQ(one.triangle, ref.triangle);
+      if (!one.hit()) continue;
+      ++hits;
+      ASSERT_EQ(std::memcmp(&got[k], &one, sizeof(RayHit)), 0);
+      ASSERT_EQ(std::memcmp(&ref, &one, sizeof(RayHit)), 0);
+    }
+  }
+  EXPECT_GT(coherent, 250);
+  EXPECT_GT(hits, 2000);
+}
+
 TEST(Bvh, DegenerateInputs) {
   // Every triangle at one point, zero-area slivers, and an empty mesh.
   TriangleMesh same;

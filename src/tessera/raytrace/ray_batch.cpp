@@ -29,6 +29,37 @@ float unit(uint64_t& s) {
   return float(splitmix(s) >> 40) * (1.0f / float(1 << 24));
 }
 
+// The rays of pixels (x0 + i, y0 + j), i < nx, j < ny (nx · ny ≤ 16, row-major) into `p`, by
+// Camera::pickRay's formulas at the pixel centres written out over the lanes (the same floats:
+// the same operations in the same order), then prepared.
+void primaryPacket(const Camera& cam, int x0, int y0, int nx, int ny, RayPacket16& p) {
+  p.count = nx * ny;
+  if (cam.projection() != ProjectionKind::kPerspective) {
+    for (int k = 0; k < p.count; ++k)
+      p.set(k, cam.pickRay(float(x0 + k % nx) + 0.5f, float(y0 + k / nx) + 0.5f));
+    p.prepare();
+    return;
+  }
+  const float w = float(cam.imageWidth()), h = float(cam.imageHeight());
+  const float l = cam.viewportLeft(), r = cam.viewportRight();
+  const float b = cam.viewportBottom(), t = cam.viewportTop(), n = cam.nearDistance();
+  const Vec3f L = cam.left(), U = cam.up(), D = cam.direction(), E = cam.eye();
+  const Vec3f dn = D * n;
+  for (int k = 0; k < p.count; ++k) {
+    const float x = float(x0 + k % nx) + 0.5f, y = float(y0 + k / nx) + 0.5f;
+    const float xp = 2 * x / w - 1, yp = 1 - 2 * y / h;
+    const float cx = l + (xp + 1) * 0.5f * (r - l), cy = b + (yp + 1) * 0.5f * (t - b);
+    const Vec3f dir = L * cx + U * cy + dn;
+    const float len = std::sqrt(dir.x * dir.x + dir.y * dir.y + dir.z * dir.z);
+    p.ox[k] = E.x, p.oy[k] = E.y, p.oz[k] = E.z;
+    if (len > 0)
+      p.dx[k] = dir.x / len, p.dy[k] = dir.y / len, p.dz[k] = dir.z / len;
+    else
+      p.dx[k] = dir.x, p.dy[k] = dir.y, p.dz[k] = dir.z;
+  }
+  p.prepare();
+}
+
 }  // namespace
 
 RayBatchStats castPrimaryRays(const TriangleBvh& bvh, const Camera& camera,
@@ -44,12 +75,20 @@ RayBatchStats castPrimaryRays(const TriangleBvh& bvh, const Camera& camera,
       const int x0 = int(tile % size_t(tiles_x)) * kTile, y0 = int(tile / size_t(tiles_x)) * kTile;
       const int x1 = std::min(w, x0 + kTile), y1 = std::min(h, y0 + kTile);
       uint64_t hits = 0;
-      for (int y = y0; y < y1; ++y)
-        for (int x = x0; x < x1; ++x) {
-          const PreparedRay r(camera.pickRay(float(x) + 0.5f, float(y) + 0.5f));
-          const RayHit hit = bvh.intersect(r, 0, std::numeric_limits<float>::infinity());
-          hits += hit.hit();
-          if (t_out) (*t_out)[size_t(y) * w + x] = hit.t;
+      // 4 × 4 packets (TriangleBvh::intersect(RayPacket16): the same hits as single rays).
+      RayPacket16 packet;
+      RayHit hit[16];
+      for (int by = y0; by < y1; by += 4)
+        for (int bx = x0; bx < x1; bx += 4) {
+          const int nx = std::min(x1, bx + 4) - bx, ny = std::min(y1, by + 4) - by;
+          primaryPacket(camera, bx, by, nx, ny, packet);
+          bvh.intersect(packet, hit);
+          int k = 0;
+          for (int y = by; y < std::min(y1, by + 4); ++y)
+            for (int x = bx; x < std::min(x1, bx + 4); ++x, ++k) {
+              hits += hit[k].hit();
+              if (t_out) (*t_out)[size_t(y) * w + x] = hit[k].t;
+            }
         }
       tile_hits[tile] = hits;
     }

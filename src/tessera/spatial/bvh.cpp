@@ -2,6 +2,8 @@
 // "Optimization structures", seed 004 "Ray casting". See bvh.h.
 #include "tessera/spatial/bvh.h"
 
+#include "tessera/spatial/detail/bvh_kernels.h"
+
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
@@ -185,10 +187,26 @@ void clearSlot(BvhNode4& n, int k) {
   n.child[k] = kEmptyChild;
 }
 
+// Writes the triangles of binary leaves into padded blocks (leaf order = first use).
+struct LeafWriter {
+  std::span<const uint32_t> refs;
+  std::span<const BvhTriangle> input;
+  std::vector<BvhTriangle>& out;  // 4 per block
+
+  int32_t leaf(uint32_t first, uint32_t count) {
+    const uint32_t block = uint32_t(out.size() / 4);
+    for (uint32_t i = 0; i < count; ++i) out.push_back(input[refs[first + i]]);
+    constexpr float nan = std::numeric_limits<float>::quiet_NaN();
+    while (out.size() % 4)
+      out.push_back({{nan, nan, nan}, {nan, nan, nan}, {nan, nan, nan}, kNoHit});
+    return leafRef(block, count);
+  }
+};
+
 // Emits binary node b (inner) as a 4-wide node at the end of `out`; returns its index.
 int32_t collapse(const std::vector<BinNode>& bin, uint32_t b, std::vector<BvhNode4>& out,
-                 std::vector<int32_t>& parents, int32_t parent, uint32_t depth,
-                 uint32_t& max_depth) {
+                 std::vector<int32_t>& parents, int32_t parent, uint32_t depth, uint32_t& max_depth,
+                 LeafWriter& leaves) {
   max_depth = std::max(max_depth, depth);
   std::array<uint32_t, 4> kids{bin[b].left, bin[b].right, 0, 0};
   int n = 2;
@@ -209,8 +227,9 @@ int32_t collapse(const std::vector<BinNode>& bin, uint32_t b, std::vector<BvhNod
   for (int k = n; k < 4; ++k) clearSlot(out[index], k);
   for (int k = 0; k < n; ++k) {
     const BinNode& c = bin[kids[k]];
-    const int32_t ref = c.count ? leafRef(c.first, c.count)
-                                : collapse(bin, kids[k], out, parents, index, depth + 1, max_depth);
+    const int32_t ref =
+        c.count ? leaves.leaf(c.first, c.count)
+                : collapse(bin, kids[k], out, parents, index, depth + 1, max_depth, leaves);
     setSlot(out[index], k, c.box, ref);
   }
   return index;
@@ -346,6 +365,7 @@ Expected<TriangleBvh> TriangleBvh::build(std::span<const Vec3f> positions,
     return Status::errorf("BVH: {} triangles exceeds the limit of 2^27", n);
   TriangleBvh bvh;
   bvh.triangles_.resize(n);
+  bvh.triangle_count_ = n;
   std::vector<Prim> prims(n);
   for (size_t t = 0; t < n; ++t) {
     const uint32_t i0 = indices[3 * t], i1 = indices[3 * t + 1], i2 = indices[3 * t + 2];
@@ -369,17 +389,19 @@ Expected<TriangleBvh> TriangleBvh::build(std::span<const Vec3f> positions,
   Builder builder{prims, refs, options};
   builder.build(0, uint32_t(n), bvh.bounds_, 0, bin);
   bvh.stats_.sah_cost = sahCost(bin, options);
-  // Triangles in leaf order.
-  std::vector<BvhTriangle> ordered(n);
-  for (size_t i = 0; i < n; ++i) ordered[i] = bvh.triangles_[refs[i]];
-  bvh.triangles_ = std::move(ordered);
+  // Triangles in leaf order, padded to whole blocks.
+  std::vector<BvhTriangle> input = std::move(bvh.triangles_);
+  bvh.triangles_.clear();
+  bvh.triangles_.reserve(n + n / 2 + 4);
+  LeafWriter leaves{refs, input, bvh.triangles_};
   uint32_t depth = 0;
   if (bin[0].count) {
-    bvh.root_ = leafRef(bin[0].first, bin[0].count);
+    bvh.root_ = leaves.leaf(bin[0].first, bin[0].count);
   } else {
     bvh.nodes_.reserve(bin.size() / 2 + 1);
-    bvh.root_ = collapse(bin, 0, bvh.nodes_, bvh.parents_, -1, 1, depth);
+    bvh.root_ = collapse(bin, 0, bvh.nodes_, bvh.parents_, -1, 1, depth, leaves);
   }
+  bvh.fillBlocks();
   bvh.stats_.nodes = uint32_t(bvh.nodes_.size());
   for (const BinNode& b : bin) bvh.stats_.leaves += b.count > 0;
   bvh.stats_.depth = depth;
@@ -393,6 +415,25 @@ RayHit TriangleBvh::intersect(const Ray& ray, float t_min, float t_max) const {
 }
 
 RayHit TriangleBvh::intersect(const PreparedRay& r, float t_min, float t_max) const {
+  RayHit hit;
+  if (root_ != kEmptyChild)
+    detail::bvhIntersect1({nodes_.data(), blocks_.data(), root_}, r, t_min, t_max, hit);
+  return hit;
+}
+
+void TriangleBvh::intersect(const RayPacket16& packet, RayHit hits[16]) const {
+  for (int k = 0; k < 16; ++k) hits[k] = RayHit{};
+  if (root_ == kEmptyChild) return;
+  if (packet.coherent) {
+    detail::bvhIntersect16({nodes_.data(), blocks_.data(), root_}, packet, hits);
+    return;
+  }
+  for (int k = 0; k < packet.count; ++k)
+    hits[k] = intersect(packet.prepared(k), 0, std::numeric_limits<float>::infinity());
+}
+
+RayHit TriangleBvh::intersectScalar(const Ray& ray, float t_min, float t_max) const {
+  const PreparedRay r(ray);
   RayHit hit;
   if (root_ == kEmptyChild) return hit;
   StackEntry stack[kStackSize];
@@ -409,7 +450,7 @@ RayHit TriangleBvh::intersect(const PreparedRay& r, float t_min, float t_max) co
       if (mask) pushChildren(n, mask, t0, stack, sp);
     } else {
       const uint32_t packed = uint32_t(~e.ref);
-      const uint32_t first = packed >> 4, count = (packed & 15) + 1;
+      const uint32_t first = 4 * (packed >> 4), count = (packed & 15) + 1;
       for (uint32_t i = first; i < first + count; ++i)
         if (intersectTriangle(r, triangles_[i], t_min, best, hit)) best = hit.t;
     }
@@ -419,27 +460,8 @@ RayHit TriangleBvh::intersect(const PreparedRay& r, float t_min, float t_max) co
 
 bool TriangleBvh::occluded(const Ray& ray, float t_min, float t_max) const {
   if (root_ == kEmptyChild) return false;
-  const PreparedRay r(ray);
-  StackEntry stack[kStackSize];
-  int sp = 0;
-  stack[sp++] = {root_, t_min};
-  while (sp > 0) {
-    const StackEntry e = stack[--sp];
-    if (e.ref >= 0) {
-      const BvhNode4& n = nodes_[size_t(e.ref)];
-      float t0[4];
-      unsigned mask = slabs4(n, r, t_min, t_max, t0);
-      for (; mask; mask &= mask - 1) stack[sp++] = {n.child[__builtin_ctz(mask)], 0};
-    } else {
-      const uint32_t packed = uint32_t(~e.ref);
-      const uint32_t first = packed >> 4, count = (packed & 15) + 1;
-      for (uint32_t i = first; i < first + count; ++i) {
-        RayHit h;
-        if (intersectTriangle(r, triangles_[i], t_min, t_max, h)) return true;
-      }
-    }
-  }
-  return false;
+  return detail::bvhOccluded1({nodes_.data(), blocks_.data(), root_}, PreparedRay(ray), t_min,
+                              t_max);
 }
 
 void TriangleBvh::intersectAll(const Ray& ray, float t_min, float t_max,
@@ -459,7 +481,7 @@ void TriangleBvh::intersectAll(const Ray& ray, float t_min, float t_max,
       for (; mask; mask &= mask - 1) stack[sp++] = {n.child[__builtin_ctz(mask)], 0};
     } else {
       const uint32_t packed = uint32_t(~e.ref);
-      const uint32_t first = packed >> 4, count = (packed & 15) + 1;
+      const uint32_t first = 4 * (packed >> 4), count = (packed & 15) + 1;
       for (uint32_t i = first; i < first + count; ++i) {
         RayHit h;
         if (intersectTriangle(r, triangles_[i], t_min, t_max, h)) out.push_back(h);
@@ -488,9 +510,10 @@ void TriangleBvh::overlapping(const Aabb& box, std::vector<uint32_t>& out) const
           stack[sp++] = n.child[k];
     } else {
       const uint32_t packed = uint32_t(~ref);
-      const uint32_t first = packed >> 4, count = (packed & 15) + 1;
+      const uint32_t first = 4 * (packed >> 4), count = (packed & 15) + 1;
       for (uint32_t i = first; i < first + count; ++i)
-        if (triangleBox(triangles_[i]).overlaps(box)) out.push_back(triangles_[i].id);
+        if (triangles_[i].id != kNoHit && triangleBox(triangles_[i]).overlaps(box))
+          out.push_back(triangles_[i].id);
     }
   }
   std::sort(out.begin(), out.end());
@@ -502,6 +525,7 @@ Status TriangleBvh::refit(std::span<const Vec3f> positions) {
       return Status::errorf("BVH refit: {} positions for a mesh indexing vertex {}",
                             positions.size(), i);
   for (BvhTriangle& t : triangles_) {
+    if (t.id == kNoHit) continue;  // padding
     const uint32_t* idx = indices_.data() + 3 * size_t(t.id);
     t.v0 = positions[idx[0]], t.v1 = positions[idx[1]], t.v2 = positions[idx[2]];
     if (!finite(t.v0) || !finite(t.v1) || !finite(t.v2))
@@ -509,7 +533,7 @@ Status TriangleBvh::refit(std::span<const Vec3f> positions) {
   }
   auto leafBox = [&](int32_t ref) {
     const uint32_t packed = uint32_t(~ref);
-    const uint32_t first = packed >> 4, count = (packed & 15) + 1;
+    const uint32_t first = 4 * (packed >> 4), count = (packed & 15) + 1;
     Aabb b;
     for (uint32_t i = first; i < first + count; ++i) b.extend(triangleBox(triangles_[i]));
     return b;
@@ -532,12 +556,62 @@ Status TriangleBvh::refit(std::span<const Vec3f> positions) {
               n.child[k]);
     }
   }
+  fillBlocks();
   bounds_ = Aabb{};
   if (!nodes_.empty())
     bounds_ = nodeBox(nodes_[0]);
   else if (root_ != kEmptyChild)
     bounds_ = leafBox(root_);
   return Status::ok();
+}
+
+void TriangleBvh::fillBlocks() {
+  blocks_.resize(triangles_.size() / 4);
+  for (size_t b = 0; b < blocks_.size(); ++b)
+    for (int lane = 0; lane < 4; ++lane) {
+      const BvhTriangle& t = triangles_[4 * b + size_t(lane)];
+      const Vec3f* corner[3] = {&t.v0, &t.v1, &t.v2};
+      for (int c = 0; c < 3; ++c)
+        for (int a = 0; a < 3; ++a) blocks_[b].v[c][a][lane] = (*corner[c])[a];
+      blocks_[b].id[lane] = t.id;
+    }
+}
+
+void RayPacket16::set(int k, const Ray& ray) {
+  ox[k] = ray.origin.x, oy[k] = ray.origin.y, oz[k] = ray.origin.z;
+  dx[k] = ray.direction.x, dy[k] = ray.direction.y, dz[k] = ray.direction.z;
+}
+
+void RayPacket16::prepare() {
+  for (int k = count; k < 16; ++k)
+    ox[k] = ox[0], oy[k] = oy[0], oz[k] = oz[0], dx[k] = dx[0], dy[k] = dy[0], dz[k] = dz[0];
+  // The permutation of ray 0; the packet is coherent when every ray has it.
+  const PreparedRay r0(Ray{{ox[0], oy[0], oz[0]}, {dx[0], dy[0], dz[0]}});
+  kx = r0.kx, ky = r0.ky, kz = r0.kz;
+  const float* d[3] = {dx, dy, dz};
+  coherent = true;
+  for (int k = 0; k < 16; ++k) {
+    const float ax = std::abs(dx[k]), ay = std::abs(dy[k]), az = std::abs(dz[k]);
+    const int z = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2);
+    coherent = coherent && z == kz && (d[kz][k] < 0) == (d[kz][0] < 0);
+  }
+  for (int k = 0; k < 16; ++k) {
+    // PreparedRay's reciprocal: a huge finite value of the right sign for |x| < 1e-30.
+    ix[k] = std::abs(dx[k]) < 1e-30f ? (std::signbit(dx[k]) ? -1e30f : 1e30f) : 1.0f / dx[k];
+    iy[k] = std::abs(dy[k]) < 1e-30f ? (std::signbit(dy[k]) ? -1e30f : 1e30f) : 1.0f / dy[k];
+    iz[k] = std::abs(dz[k]) < 1e-30f ? (std::signbit(dz[k]) ? -1e30f : 1e30f) : 1.0f / dz[k];
+  }
+  if (!coherent) return;  // traced one by one from prepared(k)
+  for (int k = 0; k < 16; ++k) {
+    const float dkz = d[kz][k];
+    sx[k] = dkz != 0 ? d[kx][k] / dkz : 0;
+    sy[k] = dkz != 0 ? d[ky][k] / dkz : 0;
+    sz[k] = dkz != 0 ? 1.0f / dkz : 1;
+  }
+}
+
+PreparedRay RayPacket16::prepared(int k) const {
+  return PreparedRay(Ray{{ox[k], oy[k], oz[k]}, {dx[k], dy[k], dz[k]}});
 }
 
 // ---- two-level hierarchy ----

@@ -69,8 +69,9 @@ struct BvhStats {
 };
 
 // One 4-wide node: the boxes of up to four children and their references. A child reference
-// ≥ 0 is an inner node; a negative one is a leaf, ~ref = (first triangle << 4) | (count − 1);
-// kEmptyChild marks an unused slot (its box is empty, so no ray enters it).
+// ≥ 0 is an inner node; a negative one is a leaf, ~ref = (first block << 4) | (count − 1): its
+// count triangles fill ⌈count/4⌉ consecutive blocks; kEmptyChild marks an unused slot (its box
+// is empty, so no ray enters it).
 struct alignas(64) BvhNode4 {
   float lo_x[4], hi_x[4], lo_y[4], hi_y[4], lo_z[4], hi_z[4];
   int32_t child[4];
@@ -78,10 +79,36 @@ struct alignas(64) BvhNode4 {
 };
 inline constexpr int32_t kEmptyChild = std::numeric_limits<int32_t>::min();
 
-// Triangles in leaf order: corners and the original triangle id.
+// A triangle: corners and its id (index in the input). In the tree's leaf order, padding
+// entries (to whole blocks) have id kNoHit and NaN corners, which no ray hits.
 struct BvhTriangle {
   Vec3f v0, v1, v2;
   uint32_t id;
+};
+
+// Four triangles of a leaf in structure-of-arrays form, v[corner][axis][lane], for the SIMD
+// kernels; lanes past the leaf's count are padding (NaN corners, id kNoHit).
+struct alignas(64) BvhBlock4 {
+  float v[3][3][4];
+  uint32_t id[4];
+};
+
+// Sixteen rays cast together (4 × 4 pixels of a camera): SoA origins, directions and their
+// prepared forms. coherent: all share the watertight test's axis permutation (kx, ky, kz), as
+// neighbouring primary rays nearly always do; otherwise they are cast one by one.
+struct alignas(64) RayPacket16 {
+  float ox[16], oy[16], oz[16], dx[16], dy[16], dz[16];
+  float ix[16], iy[16], iz[16];  // PreparedRay::inv_direction
+  float sx[16], sy[16], sz[16];  // PreparedRay shear
+  int kx = 0, ky = 1, kz = 2;
+  int count = 16;  // rays in use (the rest copy ray 0)
+  bool coherent = true;
+  // Ray k (k < 16): origin and direction (or write ox … dz directly); then prepare() once all
+  // `count` rays are set: the reciprocals, the shear and `coherent`, by PreparedRay's formulas
+  // (the same floats), and the unused lanes padded with ray 0.
+  void set(int k, const Ray& ray);
+  void prepare();
+  PreparedRay prepared(int k) const;
 };
 
 class TriangleBvh {
@@ -101,6 +128,11 @@ class TriangleBvh {
   RayHit intersect(const Ray& ray, float t_min = 0,
                    float t_max = std::numeric_limits<float>::infinity()) const;
   RayHit intersect(const PreparedRay& ray, float t_min, float t_max) const;
+  // Closest hits of a packet (t in [0, ∞)): hits[k] equals intersect(ray k) bit for bit.
+  void intersect(const RayPacket16& packet, RayHit hits[16]) const;
+  // The scalar reference of intersect(): one triangle at a time, no SIMD (tests compare).
+  RayHit intersectScalar(const Ray& ray, float t_min = 0,
+                         float t_max = std::numeric_limits<float>::infinity()) const;
   // Whether any triangle is hit with t in [t_min, t_max] (shadow rays; stops at the first).
   bool occluded(const Ray& ray, float t_min = 0,
                 float t_max = std::numeric_limits<float>::infinity()) const;
@@ -115,22 +147,26 @@ class TriangleBvh {
   Status refit(std::span<const Vec3f> positions);
 
   Aabb bounds() const { return bounds_; }
-  size_t triangleCount() const { return triangles_.size(); }
+  size_t triangleCount() const { return triangle_count_; }
   const BvhStats& stats() const { return stats_; }
   std::span<const BvhNode4> nodes() const { return nodes_; }
-  std::span<const BvhTriangle> triangles() const { return triangles_; }
+  std::span<const BvhTriangle> triangles() const { return triangles_; }  // leaf order, padded
+  std::span<const BvhBlock4> blocks() const { return blocks_; }
   // The root reference (an inner node 0, or a leaf for a tree of ≤ max_leaf triangles;
   // kEmptyChild for an empty tree).
   int32_t root() const { return root_; }
 
  private:
   std::vector<BvhNode4> nodes_;
-  std::vector<BvhTriangle> triangles_;
+  std::vector<BvhTriangle> triangles_;  // 4 per block
+  std::vector<BvhBlock4> blocks_;
+  size_t triangle_count_ = 0;
   std::vector<uint32_t> indices_;  // the build's index list (for refit)
   std::vector<int32_t> parents_;   // parent node of each node (−1 for the root), for refit
   Aabb bounds_;
   int32_t root_ = kEmptyChild;
   BvhStats stats_;
+  void fillBlocks();
 };
 
 // The watertight ray/triangle test on a prepared ray: a hit with t in [t_min, t_max] updates
