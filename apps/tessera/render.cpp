@@ -15,6 +15,11 @@
 // its P-quadtree selected for the render camera at --pixel-error pixels (normal-cone culling on)
 // and triangulated, per frame for a turntable. Without --eye the camera looks across the terrain
 // from above (eye c + (0, 0.35 W, 0.75 W), target c + (0, 0, −0.15 W), as `tessera lod terrain`).
+//
+// --hsr zbuffer|painter|bsp|scanline|raycast|listpriority|warnock picks the hidden-surface
+// method (seed 004; render/renderer.h): zbuffer is the rasterizer, raycast the ray caster with
+// the same shading, the others draw flat-shaded polygons. --hidden-line appel draws the
+// visible lines instead (PNG), and writes them as SVG too (--svg FILE, default OUT with .svg).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -63,6 +68,9 @@ struct RenderCliOptions {
   uint64_t seed = 1;
   std::string heightmap;
   double pixel_error = 1;
+  std::string hsr = "zbuffer";
+  std::string hidden_line;
+  std::string svg;
 };
 
 // The terrain of --terrain: its P-quadtree, and the mesh selected for one camera.
@@ -228,6 +236,15 @@ int run(const RenderCliOptions& o) {
   ro.raster.background = {float(o.background[0]) / 255, float(o.background[1]) / 255,
                           float(o.background[2]) / 255};
   ro.raster.simd = !o.no_simd;
+  {
+    auto method = parseHsrMethod(o.hsr);
+    if (!method) throw UsageError{fmt::format("--hsr: {}", method.error())};
+    ro.hsr = *method;
+  }
+  if (!o.hidden_line.empty() && o.hidden_line != "appel")
+    throw UsageError{fmt::format("--hidden-line wants appel, not '{}'", o.hidden_line)};
+  ro.hidden_lines = !o.hidden_line.empty();
+  if (ro.hidden_lines && o.turntable > 0) throw UsageError{"--hidden-line takes one frame"};
 
   ThreadLimit limit(o.threads);
   Renderer renderer;
@@ -294,6 +311,21 @@ int run(const RenderCliOptions& o) {
     fmt::print(stderr, "tessera render: {}\n", st.message());
     return kExitBadInput;
   }
+  if (ro.hidden_lines) {
+    std::string svg = o.svg;
+    if (svg.empty()) {
+      const size_t dot = o.output.find_last_of('.');
+      svg = (dot == std::string::npos ? o.output : o.output.substr(0, dot)) + ".svg";
+    }
+    std::FILE* f = std::fopen(svg.c_str(), "wb");
+    const std::string text = hiddenLinesSvg(renderer.hiddenLines(), width, height);
+    if (!f || std::fwrite(text.data(), 1, text.size(), f) != text.size()) {
+      if (f) std::fclose(f);
+      fmt::print(stderr, "tessera render: cannot write {}\n", svg);
+      return kExitBadInput;
+    }
+    std::fclose(f);
+  }
   const RasterStats& r = stats.raster;
   if (o.json) {
     nlohmann::ordered_json j;
@@ -316,6 +348,13 @@ int run(const RenderCliOptions& o) {
     j["triangles_backface_culled"] = r.triangles_culled;
     j["triangles_rasterized"] = r.triangles_rasterized;
     j["pixels_shaded"] = r.pixels_shaded;
+    j["hsr"] = o.hidden_line.empty() ? o.hsr : "appel";
+    if (ro.hsr != HsrMethod::kZBuffer || ro.hidden_lines)
+      j["hsr_stats"] = {{"preprocess_ms", stats.hsr.preprocess_ms},
+                        {"draw_ms", stats.hsr.draw_ms},
+                        {"memory_bytes", stats.hsr.memory_bytes},
+                        {"pixels_written", stats.hsr.pixels_written},
+                        {"splits", stats.hsr.splits}};
     fmt::print("{}\n", j.dump());
   } else {
     fmt::print(
@@ -373,6 +412,13 @@ Action addRender(CLI::App& app) {
       ->capture_default_str();
   sub->add_option("--heightmap", o->heightmap,
                   "--terrain: height map (binary PGM or ESRI ASCII grid), resampled");
+  sub->add_option("--hsr", o->hsr,
+                  "Hidden-surface method: zbuffer, painter, bsp, scanline, raycast, listpriority "
+                  "or warnock")
+      ->capture_default_str();
+  sub->add_option("--hidden-line", o->hidden_line,
+                  "Draw the visible lines instead (appel: quantitative invisibility)");
+  sub->add_option("--svg", o->svg, "--hidden-line: the SVG file (default: OUT with .svg)");
   sub->add_option("--pixel-error", o->pixel_error, "--terrain: screen-space error, pixels")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
+#include "tessera/raster/hsr_image.h"
 #include "tessera/scene/state_sort.h"
 
 namespace tessera {
@@ -186,11 +188,62 @@ Status Renderer::render(Scene& scene, const Camera& camera, const RenderOptions&
   fs.sort_ms = msSince(t0);
 
   t0 = Clock::now();
-  Status st = raster_.render(camera, calls_, lights_, options.raster, out, &fs.raster);
+  Status st = options.hsr == HsrMethod::kZBuffer && !options.hidden_lines
+                  ? raster_.render(camera, calls_, lights_, options.raster, out, &fs.raster)
+                  : drawHsr(camera, options, out, fs);
   fs.draw_ms = msSince(t0);
   fs.frame_ms = msSince(t_frame);
   if (stats) *stats = fs;
   return st;
+}
+
+Status Renderer::drawHsr(const Camera& camera, const RenderOptions& options, Image& out,
+                         FrameStats& fs) {
+  if (options.hsr == HsrMethod::kRaycast && !options.hidden_lines) {
+    RayCastStats rs;
+    TESSERA_TRY(caster_.render(camera, calls_, lights_, options.raster, {}, out, &rs));
+    fs.hsr.preprocess_ms = rs.build_ms;
+    fs.hsr.draw_ms = rs.trace_ms;
+    return Status::ok();
+  }
+  Expected<HsrScene> scene = buildHsrScene(camera, calls_, lights_, options.raster);
+  if (!scene) return scene.status();
+  if (options.hidden_lines) {
+    hidden_lines_ = appelHiddenLines(*scene);
+    HiddenLineDrawOptions draw;
+    auto byte = [](float v) { return uint8_t(std::lround(std::clamp(v, 0.0f, 1.0f) * 255)); };
+    draw.background = {byte(options.raster.background.x), byte(options.raster.background.y),
+                       byte(options.raster.background.z), 255};
+    out = drawHiddenLines(hidden_lines_, scene->width, scene->height, draw);
+    fs.hsr.draw_ms = hidden_lines_.stats.ms;
+    return Status::ok();
+  }
+  HsrResult r;
+  switch (options.hsr) {
+    case HsrMethod::kPainter:
+      r = hsrPainter(*scene);
+      break;
+    case HsrMethod::kBsp:
+      r = hsrBsp(*scene, &bsp_cache_);
+      break;
+    case HsrMethod::kScanline:
+      r = hsrScanline(*scene);
+      break;
+    case HsrMethod::kListPriority:
+      r = hsrListPriority(*scene, &priority_cache_);
+      break;
+    case HsrMethod::kWarnock:
+      r = hsrWarnock(*scene);
+      break;
+    case HsrMethod::kZBuffer:
+    case HsrMethod::kRaycast:
+      r = hsrZBuffer(*scene);
+      break;
+  }
+  out = std::move(r.image);
+  fs.hsr = r.stats;
+  for (uint32_t v : r.visible) fs.raster.pixels_covered += v != kNoTriangle;
+  return Status::ok();
 }
 
 }  // namespace tessera

@@ -10,7 +10,11 @@
 #include "tessera/core/error.h"
 #include "tessera/core/image.h"
 #include "tessera/lod/clod_mesh.h"
+#include "tessera/raster/hidden_line.h"
+#include "tessera/raster/hsr.h"
+#include "tessera/raster/hsr_sort.h"
 #include "tessera/raster/pipeline.h"
+#include "tessera/raytrace/ray_caster.h"
 #include "tessera/scene/camera.h"
 #include "tessera/scene/scene.h"
 #include "tessera/visibility/frustum_cull.h"
@@ -25,6 +29,12 @@ struct RenderOptions {
   bool wire_overlay = false;  // edges over the shaded image
   RasterOptions raster;       // background, ambient, SIMD switch
   double time = 0;            // passed to Scene::update (controllers)
+  // The hidden-surface method (seed 004, raster/hsr.h): the z-buffer is the rasterizer; raycast
+  // is raytrace/ray_caster.h with the same shading; the others draw the scene's polygons with
+  // their flat-shaded colours (raster/hsr_sort.h, raster/hsr_image.h).
+  HsrMethod hsr = HsrMethod::kZBuffer;
+  // Appel's visible lines (raster/hidden_line.h) drawn instead of the surfaces.
+  bool hidden_lines = false;
 };
 
 struct FrameStats {
@@ -36,6 +46,7 @@ struct FrameStats {
   uint32_t clod_instances = 0;          // drawn through their continuous LOD
   uint64_t clod_triangles_dropped = 0;  // full-detail triangles those levels left out
   RasterStats raster;
+  HsrStats hsr;  // the method's own numbers when options.hsr is neither zbuffer nor raycast
   double update_ms = 0, cull_ms = 0, lod_ms = 0, sort_ms = 0, draw_ms = 0, frame_ms = 0;
 };
 
@@ -47,6 +58,8 @@ class Renderer {
   // camera. Errors: an image size over kMaxImageSide.
   Status render(Scene& scene, const Camera& camera, const RenderOptions& options, Image& out,
                 FrameStats* stats = nullptr);
+  // The visible lines of the last frame rendered with options.hidden_lines (for SVG output).
+  const HiddenLineResult& hiddenLines() const { return hidden_lines_; }
 
  private:
   // Mip chains of the scene's textures, by texture handle; rebuilt when the image changes.
@@ -57,7 +70,13 @@ class Renderer {
   };
   const Texture& texture(const Scene& scene, TextureHandle handle);
 
+  Status drawHsr(const Camera& camera, const RenderOptions& options, Image& out, FrameStats& fs);
+
   Rasterizer raster_;
+  RayCaster caster_;
+  HsrBspCache bsp_cache_;
+  HsrListPriorityCache priority_cache_;
+  HiddenLineResult hidden_lines_;
   std::vector<DrawCall> calls_;
   std::vector<RasterLight> lights_;
   std::vector<CachedTexture> textures_;

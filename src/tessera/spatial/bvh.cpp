@@ -27,74 +27,96 @@ float area(const Aabb& b) {
   return 2 * (e.x * e.y + e.y * e.z + e.z * e.x);
 }
 
+// A triangle during the build: its box, centroid and id. The build partitions these in place,
+// so each range stays contiguous in memory.
 struct Prim {
   Aabb box;
   Vec3f centre;
+  uint32_t id;
 };
 
-// The binary tree during the build: a leaf holds refs[first, first + count).
+// The binary tree during the build: a leaf holds prims[first, first + count).
 struct BinNode {
   Aabb box;
   uint32_t left = 0, right = 0;   // indices in the same list (inner)
   uint32_t first = 0, count = 0;  // leaf when count > 0
 };
 
+struct Bin {
+  Aabb box, centres;
+  uint32_t count = 0;
+};
+
 struct Builder {
-  std::span<const Prim> prims;
-  std::vector<uint32_t>& refs;
+  std::span<Prim> prims;
   const BvhOptions& options;
 
-  // Builds refs[begin, end) (box: their union) into `out`, its root at the returned index.
-  uint32_t build(uint32_t begin, uint32_t end, const Aabb& box, int depth,
+  static int binOf(float c, float lo, float scale, int bins) {
+    return std::min(bins - 1, int((c - lo) * scale));
+  }
+
+  // Builds prims[begin, end) (box: their union, centres: their centroids' box) into `out`,
+  // its root at the returned index.
+  uint32_t build(uint32_t begin, uint32_t end, const Aabb& box, const Aabb& centres, int depth,
                  std::vector<BinNode>& out) {
     const uint32_t index = uint32_t(out.size());
     out.push_back({});
     out[index].box = box;
     const uint32_t n = end - begin;
-    Aabb centres;
-    for (uint32_t i = begin; i < end; ++i) centres.extend(prims[refs[i]].centre);
     const Vec3f ext = centres.extent();
     const int max_leaf = std::clamp(options.max_leaf, 1, 15);
     int axis = ext.x >= ext.y && ext.x >= ext.z ? 0 : (ext.y >= ext.z ? 1 : 2);
-    if (n <= 1 || (ext[axis] <= 0 && n <= uint32_t(max_leaf))) {
+    if (n <= 1 || (!(ext[axis] > 0) && n <= uint32_t(max_leaf))) {
       out[index].first = begin, out[index].count = n;
       return index;
     }
     uint32_t mid = begin;
-    Aabb left_box, right_box;
+    Aabb left_box, right_box, left_centres, right_centres;
     bool median = depth >= kMaxSahDepth || !(ext[axis] > 0);
     if (!median) {
-      // Binned SAH on every axis with extent.
+      // Binned SAH: one pass puts every primitive in a bin of each axis with extent.
+      // Fewer bins for small ranges (their set-up would cost more than the binning).
+      const int nb = int(std::min<uint32_t>(kBins, std::max<uint32_t>(4, n)));
+      // Per-thread scratch, reset for the bins in use (it is consumed before the recursion).
+      static thread_local std::array<std::array<Bin, kBins>, 3> bins;
+      for (auto& axis_bins : bins)
+        for (int b = 0; b < nb; ++b) axis_bins[size_t(b)] = Bin{};
+      float lo[3], scale[3];
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = centres.min[a];
+        scale[a] = ext[a] > 0 ? float(nb) * (1.0f - 1e-6f) / ext[a] : 0;
+      }
+      for (uint32_t i = begin; i < end; ++i) {
+        const Prim& p = prims[i];
+        for (int a = 0; a < 3; ++a) {
+          Bin& bin = bins[a][size_t(binOf(p.centre[a], lo[a], scale[a], nb))];
+          bin.box.extend(p.box);
+          bin.centres.extend(p.centre);
+          ++bin.count;
+        }
+      }
       float best_cost = std::numeric_limits<float>::infinity();
       int best_axis = -1, best_split = 0;
       for (int a = 0; a < 3; ++a) {
         if (!(ext[a] > 0)) continue;
-        const float lo = centres.min[a], scale = float(kBins) * (1.0f - 1e-6f) / ext[a];
-        std::array<Aabb, kBins> bin_box;
-        std::array<uint32_t, kBins> bin_n{};
-        for (uint32_t i = begin; i < end; ++i) {
-          const Prim& p = prims[refs[i]];
-          const int b = std::min(kBins - 1, int((p.centre[a] - lo) * scale));
-          bin_box[b].extend(p.box);
-          ++bin_n[b];
-        }
         // Sweep: right-side areas from the right, then costs from the left.
         std::array<float, kBins> right_area{};
         std::array<uint32_t, kBins> right_n{};
         Aabb acc;
         uint32_t cnt = 0;
-        for (int b = kBins - 1; b > 0; --b) {
-          acc.extend(bin_box[b]);
-          cnt += bin_n[b];
-          right_area[b] = area(acc), right_n[b] = cnt;
+        for (int b = nb - 1; b > 0; --b) {
+          acc.extend(bins[a][size_t(b)].box);
+          cnt += bins[a][size_t(b)].count;
+          right_area[size_t(b)] = area(acc), right_n[size_t(b)] = cnt;
         }
         acc = Aabb{};
         cnt = 0;
-        for (int b = 0; b + 1 < kBins; ++b) {
-          acc.extend(bin_box[b]);
-          cnt += bin_n[b];
-          if (cnt == 0 || right_n[b + 1] == 0) continue;
-          const float cost = area(acc) * float(cnt) + right_area[b + 1] * float(right_n[b + 1]);
+        for (int b = 0; b + 1 < nb; ++b) {
+          acc.extend(bins[a][size_t(b)].box);
+          cnt += bins[a][size_t(b)].count;
+          if (cnt == 0 || right_n[size_t(b) + 1] == 0) continue;
+          const float cost =
+              area(acc) * float(cnt) + right_area[size_t(b) + 1] * float(right_n[size_t(b) + 1]);
           if (cost < best_cost) best_cost = cost, best_axis = a, best_split = b + 1;
         }
       }
@@ -109,40 +131,43 @@ struct Builder {
         out[index].first = begin, out[index].count = n;
         return index;
       } else {
-        const float lo = centres.min[best_axis];
-        const float scale = float(kBins) * (1.0f - 1e-6f) / ext[best_axis];
-        const uint32_t* split =
-            std::partition(refs.data() + begin, refs.data() + end, [&](uint32_t r) {
-              return std::min(kBins - 1, int((prims[r].centre[best_axis] - lo) * scale)) <
-                     best_split;
-            });
-        mid = uint32_t(split - refs.data());
-        axis = best_axis;
+        const float l = lo[best_axis], sc = scale[best_axis];
+        const Prim* split = std::partition(
+            prims.data() + begin, prims.data() + end,
+            [&](const Prim& p) { return binOf(p.centre[best_axis], l, sc, nb) < best_split; });
+        mid = uint32_t(split - prims.data());
+        for (int b = 0; b < nb; ++b) {
+          const Bin& bin = bins[size_t(best_axis)][size_t(b)];
+          (b < best_split ? left_box : right_box).extend(bin.box);
+          (b < best_split ? left_centres : right_centres).extend(bin.centres);
+        }
       }
     }
     if (median) {
-      // Median split by centroid along the widest axis, ties by primitive index: always
-      // balanced, so the depth stays O(log n) however the centroids lie.
+      // Median split by centroid along the widest axis, ties by id: always balanced, so the
+      // depth stays O(log n) however the centroids lie.
       mid = begin + n / 2;
-      std::nth_element(refs.data() + begin, refs.data() + mid, refs.data() + end,
-                       [&](uint32_t a, uint32_t b) {
-                         const float ca = prims[a].centre[axis], cb = prims[b].centre[axis];
-                         return ca < cb || (ca == cb && a < b);
+      std::nth_element(prims.data() + begin, prims.data() + mid, prims.data() + end,
+                       [&](const Prim& a, const Prim& b) {
+                         const float ca = a.centre[axis], cb = b.centre[axis];
+                         return ca < cb || (ca == cb && a.id < b.id);
                        });
+      for (uint32_t i = begin; i < mid; ++i)
+        left_box.extend(prims[i].box), left_centres.extend(prims[i].centre);
+      for (uint32_t i = mid; i < end; ++i)
+        right_box.extend(prims[i].box), right_centres.extend(prims[i].centre);
     }
-    for (uint32_t i = begin; i < mid; ++i) left_box.extend(prims[refs[i]].box);
-    for (uint32_t i = mid; i < end; ++i) right_box.extend(prims[refs[i]].box);
     if (options.parallel && n > kParallelThreshold) {
       std::vector<BinNode> l, r;
-      tbb::parallel_invoke([&] { build(begin, mid, left_box, depth + 1, l); },
-                           [&] { build(mid, end, right_box, depth + 1, r); });
+      tbb::parallel_invoke([&] { build(begin, mid, left_box, left_centres, depth + 1, l); },
+                           [&] { build(mid, end, right_box, right_centres, depth + 1, r); });
       splice(out, l);
       out[index].left = uint32_t(out.size() - l.size());
       splice(out, r);
       out[index].right = uint32_t(out.size() - r.size());
     } else {
-      const uint32_t left = build(begin, mid, left_box, depth + 1, out);
-      const uint32_t right = build(mid, end, right_box, depth + 1, out);
+      const uint32_t left = build(begin, mid, left_box, left_centres, depth + 1, out);
+      const uint32_t right = build(mid, end, right_box, right_centres, depth + 1, out);
       out[index].left = left, out[index].right = right;
     }
     return index;
@@ -189,13 +214,13 @@ void clearSlot(BvhNode4& n, int k) {
 
 // Writes the triangles of binary leaves into padded blocks (leaf order = first use).
 struct LeafWriter {
-  std::span<const uint32_t> refs;
+  std::span<const Prim> prims;
   std::span<const BvhTriangle> input;
   std::vector<BvhTriangle>& out;  // 4 per block
 
   int32_t leaf(uint32_t first, uint32_t count) {
     const uint32_t block = uint32_t(out.size() / 4);
-    for (uint32_t i = 0; i < count; ++i) out.push_back(input[refs[first + i]]);
+    for (uint32_t i = 0; i < count; ++i) out.push_back(input[prims[first + i].id]);
     constexpr float nan = std::numeric_limits<float>::quiet_NaN();
     while (out.size() % 4)
       out.push_back({{nan, nan, nan}, {nan, nan, nan}, {nan, nan, nan}, kNoHit});
@@ -367,6 +392,7 @@ Expected<TriangleBvh> TriangleBvh::build(std::span<const Vec3f> positions,
   bvh.triangles_.resize(n);
   bvh.triangle_count_ = n;
   std::vector<Prim> prims(n);
+  Aabb centres;
   for (size_t t = 0; t < n; ++t) {
     const uint32_t i0 = indices[3 * t], i1 = indices[3 * t + 1], i2 = indices[3 * t + 2];
     if (i0 >= positions.size() || i1 >= positions.size() || i2 >= positions.size())
@@ -378,22 +404,22 @@ Expected<TriangleBvh> TriangleBvh::build(std::span<const Vec3f> positions,
       return Status::errorf("BVH: triangle {} has a non-finite vertex coordinate", t);
     prims[t].box = triangleBox(tri);
     prims[t].centre = prims[t].box.center();
+    prims[t].id = uint32_t(t);
     bvh.bounds_.extend(prims[t].box);
+    centres.extend(prims[t].centre);
   }
   bvh.indices_.assign(indices.begin(), indices.end());
   if (n == 0) return bvh;
-  std::vector<uint32_t> refs(n);
-  for (size_t t = 0; t < n; ++t) refs[t] = uint32_t(t);
   std::vector<BinNode> bin;
   bin.reserve(2 * n / std::max(1, options.max_leaf) + 16);
-  Builder builder{prims, refs, options};
-  builder.build(0, uint32_t(n), bvh.bounds_, 0, bin);
+  Builder builder{prims, options};
+  builder.build(0, uint32_t(n), bvh.bounds_, centres, 0, bin);
   bvh.stats_.sah_cost = sahCost(bin, options);
   // Triangles in leaf order, padded to whole blocks.
   std::vector<BvhTriangle> input = std::move(bvh.triangles_);
   bvh.triangles_.clear();
   bvh.triangles_.reserve(n + n / 2 + 4);
-  LeafWriter leaves{refs, input, bvh.triangles_};
+  LeafWriter leaves{prims, input, bvh.triangles_};
   uint32_t depth = 0;
   if (bin[0].count) {
     bvh.root_ = leaves.leaf(bin[0].first, bin[0].count);
