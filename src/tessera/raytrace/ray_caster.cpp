@@ -12,7 +12,8 @@ namespace tessera {
 
 namespace {
 
-constexpr int kTile = 16;  // pixels per tile side: one parallel work item
+constexpr int kTile = 16;       // pixels per tile side: one parallel work item
+constexpr int kMaxLayers = 16;  // transparent surfaces composited along one primary ray
 
 double msSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
@@ -122,71 +123,94 @@ Status RayCaster::render(const Camera& camera, std::span<const DrawCall> calls,
           const size_t pix = size_t(y) * width + x;
           uint8_t* px = out.at(x, y);
           const Ray ray = camera.pickRay(float(x) + 0.5f, float(y) + 0.5f);
-          const InstanceHit h = top.intersect(ray, 0);
+          // The colour of hit h (the rasterizer's shading of its material).
+          auto shadeHit = [&](const InstanceHit& h) {
+            const uint32_t c = instances[h.instance].id;
+            const DrawCall& call = calls[c];
+            const TriangleMesh& m = *call.mesh;
+            const uint32_t* idx = bvhs[c]->list.data() + 3 * size_t(h.hit.triangle);
+            const Vec3f p = ray.at(h.hit.t);
+            if (call.material.base_color.w >= 1 && buffers_.call[pix] == kNoHit) {
+              // The nearest opaque surface, as a z-buffer keeps it.
+              buffers_.call[pix] = c;
+              buffers_.triangle[pix] = uint32_t(bvhs[c]->first) + h.hit.triangle;
+              const Vec4f clip = view_projection * Vec4f{p.x, p.y, p.z, 1};
+              buffers_.depth[pix] = clip.z / clip.w;
+            }
+            const Vec3f w0 = call.world.applyPoint(m.positions[idx[0]]);
+            const Vec3f w1 = call.world.applyPoint(m.positions[idx[1]]);
+            const Vec3f w2 = call.world.applyPoint(m.positions[idx[2]]);
+            const Vec3f face = normalizeOrZero(cross(w1 - w0, w2 - w0));
+            const Vec3f to_eye = perspective ? eye - p : -view_dir;
+            const bool front = dot(face, to_eye) >= 0;
+            const float b1 = h.hit.u, b2 = h.hit.v, b0 = 1 - b1 - b2;
+            const bool smooth = m.normals.size() == m.positions.size();
+            const Shading shading = smooth ? call.shading : Shading::kFlat;
+            const ShadeContext& sc = contexts[c];
+            // The rasterizer's formulas: flat (face normal towards the eye, lit at the centroid),
+            // Gouraud (lit per vertex, interpolated), Phong (interpolated normal, turned for
+            // back faces, lit at the point).
+            auto shadeWith = [&](const ShadeContext& ctx) {
+              if (shading == Shading::kFlat) {
+                const Vec3f centre = (w0 + w1 + w2) * (1.0f / 3.0f);
+                const Vec3f te = perspective ? eye - centre : -view_dir;
+                return shade(ctx, centre, dot(face, te) < 0 ? -face : face);
+              }
+              if (shading == Shading::kGouraud) {
+                const Vec3f wp[3] = {w0, w1, w2};
+                Vec3f c3[3];
+                for (int k = 0; k < 3; ++k)
+                  c3[k] =
+                      shade(ctx, wp[k], normalizeOrZero(call.world.applyNormal(m.normals[idx[k]])));
+                return c3[0] * b0 + c3[1] * b1 + c3[2] * b2;
+              }
+              const Vec3f n = call.world.applyNormal(m.normals[idx[0]]) * b0 +
+                              call.world.applyNormal(m.normals[idx[1]]) * b1 +
+                              call.world.applyNormal(m.normals[idx[2]]) * b2;
+              const Vec3f un = normalizeOrZero(n);
+              return shade(ctx, p, front ? un : -un);
+            };
+            Vec3f rgb = shadeWith(sc);
+            if (options.shadows && !sc.lights.empty()) {
+              // Lit by the lights the point sees (shadow rays leave from just off the surface).
+              const Vec3f off = (front ? face : -face) * (1e-4f * std::max(1.0f, length(p - eye)));
+              std::vector<RasterLight> visible;
+              for (const RasterLight& l : sc.lights) {
+                const bool dir = l.type == LightType::kDirectional;
+                const Vec3f to = dir ? -l.direction : l.position - p;
+                ++tile_shadow[tile];
+                if (!top.occluded({p + off, to}, 0,
+                                  dir ? std::numeric_limits<float>::infinity() : 1.0f))
+                  visible.push_back(l);
+              }
+              if (visible.size() != sc.lights.size()) {
+                ShadeContext lit = sc;
+                lit.lights = visible;
+                rgb = shadeWith(lit);
+              }
+            }
+            return rgb;
+          };
+          // Front to back through transparent surfaces (material alpha < 1), each composited
+          // over what lies behind it, up to kMaxLayers; opaque scenes take one ray.
+          InstanceHit h = top.intersect(ray, 0);
           if (h.instance == kNoHit) {
             std::copy(bg, bg + 4, px);
             continue;
           }
           ++tile_hits[tile];
-          const uint32_t c = instances[h.instance].id;
-          const DrawCall& call = calls[c];
-          const TriangleMesh& m = *call.mesh;
-          const uint32_t* idx = bvhs[c]->list.data() + 3 * size_t(h.hit.triangle);
-          buffers_.call[pix] = c;
-          buffers_.triangle[pix] = uint32_t(bvhs[c]->first) + h.hit.triangle;
-          const Vec3f p = ray.at(h.hit.t);
-          const Vec4f clip = view_projection * Vec4f{p.x, p.y, p.z, 1};
-          buffers_.depth[pix] = clip.z / clip.w;
-          const Vec3f w0 = call.world.applyPoint(m.positions[idx[0]]);
-          const Vec3f w1 = call.world.applyPoint(m.positions[idx[1]]);
-          const Vec3f w2 = call.world.applyPoint(m.positions[idx[2]]);
-          const Vec3f face = normalizeOrZero(cross(w1 - w0, w2 - w0));
-          const Vec3f to_eye = perspective ? eye - p : -view_dir;
-          const bool front = dot(face, to_eye) >= 0;
-          const float b1 = h.hit.u, b2 = h.hit.v, b0 = 1 - b1 - b2;
-          const bool smooth = m.normals.size() == m.positions.size();
-          const Shading shading = smooth ? call.shading : Shading::kFlat;
-          const ShadeContext& sc = contexts[c];
-          // The rasterizer's formulas: flat (face normal towards the eye, lit at the centroid),
-          // Gouraud (lit per vertex, interpolated), Phong (interpolated normal, turned for
-          // back faces, lit at the point).
-          auto shadeWith = [&](const ShadeContext& ctx) {
-            if (shading == Shading::kFlat) {
-              const Vec3f centre = (w0 + w1 + w2) * (1.0f / 3.0f);
-              const Vec3f te = perspective ? eye - centre : -view_dir;
-              return shade(ctx, centre, dot(face, te) < 0 ? -face : face);
-            }
-            if (shading == Shading::kGouraud) {
-              const Vec3f wp[3] = {w0, w1, w2};
-              Vec3f c3[3];
-              for (int k = 0; k < 3; ++k)
-                c3[k] =
-                    shade(ctx, wp[k], normalizeOrZero(call.world.applyNormal(m.normals[idx[k]])));
-              return c3[0] * b0 + c3[1] * b1 + c3[2] * b2;
-            }
-            const Vec3f n = call.world.applyNormal(m.normals[idx[0]]) * b0 +
-                            call.world.applyNormal(m.normals[idx[1]]) * b1 +
-                            call.world.applyNormal(m.normals[idx[2]]) * b2;
-            const Vec3f un = normalizeOrZero(n);
-            return shade(ctx, p, front ? un : -un);
-          };
-          Vec3f rgb = shadeWith(sc);
-          if (options.shadows && !sc.lights.empty()) {
-            // Lit by the lights the point sees (shadow rays leave from just off the surface).
-            const Vec3f off = (front ? face : -face) * (1e-4f * std::max(1.0f, length(p - eye)));
-            std::vector<RasterLight> visible;
-            for (const RasterLight& l : sc.lights) {
-              const bool dir = l.type == LightType::kDirectional;
-              const Vec3f to = dir ? -l.direction : l.position - p;
-              ++tile_shadow[tile];
-              if (!top.occluded({p + off, to}, 0,
-                                dir ? std::numeric_limits<float>::infinity() : 1.0f))
-                visible.push_back(l);
-            }
-            if (visible.size() != sc.lights.size()) {
-              ShadeContext lit = sc;
-              lit.lights = visible;
-              rgb = shadeWith(lit);
+          Vec3f rgb{0, 0, 0};
+          float transmit = 1;
+          for (int layer = 0;; ++layer) {
+            const float alpha =
+                std::clamp(calls[instances[h.instance].id].material.base_color.w, 0.0f, 1.0f);
+            rgb = rgb + shadeHit(h) * (transmit * alpha);
+            transmit *= 1 - alpha;
+            if (alpha >= 1 || layer + 1 == kMaxLayers) break;
+            h = top.intersect(ray, std::nextafter(h.hit.t, std::numeric_limits<float>::infinity()));
+            if (h.instance == kNoHit) {
+              rgb = rgb + raster.background * transmit;
+              break;
             }
           }
           px[0] = toByte(rgb.x), px[1] = toByte(rgb.y), px[2] = toByte(rgb.z), px[3] = 255;

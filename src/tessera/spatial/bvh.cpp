@@ -666,10 +666,11 @@ bool rayBox(const PreparedRay& r, const Aabb& b, float t_min, float t_max) {
   return true;
 }
 
-Ray toLocal(const BvhInstance& inst, const Ray& ray) {
-  const Transform inv = inst.world.inverse();
-  return {inv.applyPoint(ray.origin), inv.applyVector(ray.direction)};
+Ray toLocal(const Transform& to_local, const Ray& ray) {
+  return {to_local.applyPoint(ray.origin), to_local.applyVector(ray.direction)};
 }
+
+constexpr int kInstanceStack = 64;  // > the depth of the balanced instance tree (2^27 instances)
 
 }  // namespace
 
@@ -684,6 +685,7 @@ Expected<InstanceBvh> InstanceBvh::build(std::span<const BvhInstance> instances)
       return Status::errorf("instance {} has scale {} (must be finite and > 0)", i,
                             inst.world.scale);
     boxes[i] = worldBox(inst);
+    tlas.to_local_.push_back(inst.world.inverse());
   }
   if (instances.empty()) return tlas;
   std::vector<uint32_t> refs(instances.size());
@@ -734,18 +736,19 @@ InstanceHit InstanceBvh::intersect(const Ray& world_ray, float t_min, float t_ma
   best.hit.t = t_max;
   if (nodes_.empty()) return InstanceHit{};
   const PreparedRay r(world_ray);
-  std::vector<int32_t> stack{0};
-  while (!stack.empty()) {
-    const Node& n = nodes_[size_t(stack.back())];
-    stack.pop_back();
+  int32_t stack[kInstanceStack];
+  int sp = 0;
+  stack[sp++] = 0;
+  while (sp > 0) {
+    const Node& n = nodes_[size_t(stack[--sp])];
     if (!rayBox(r, n.box, t_min, best.hit.t)) continue;
     if (n.instance == kNoHit) {
-      stack.push_back(n.left);
-      stack.push_back(n.right);
+      stack[sp++] = n.left;
+      stack[sp++] = n.right;
       continue;
     }
     const RayHit h = instances_[n.instance].bvh->intersect(
-        toLocal(instances_[n.instance], world_ray), t_min, best.hit.t);
+        toLocal(to_local_[n.instance], world_ray), t_min, best.hit.t);
     if (h.hit() && (h.t < best.hit.t || best.instance == kNoHit ||
                     (h.t == best.hit.t && n.instance < best.instance)))
       best.hit = h, best.instance = n.instance;
@@ -757,15 +760,16 @@ InstanceHit InstanceBvh::intersect(const Ray& world_ray, float t_min, float t_ma
 bool InstanceBvh::occluded(const Ray& world_ray, float t_min, float t_max) const {
   if (nodes_.empty()) return false;
   const PreparedRay r(world_ray);
-  std::vector<int32_t> stack{0};
-  while (!stack.empty()) {
-    const Node& n = nodes_[size_t(stack.back())];
-    stack.pop_back();
+  int32_t stack[kInstanceStack];
+  int sp = 0;
+  stack[sp++] = 0;
+  while (sp > 0) {
+    const Node& n = nodes_[size_t(stack[--sp])];
     if (!rayBox(r, n.box, t_min, t_max)) continue;
     if (n.instance == kNoHit) {
-      stack.push_back(n.left);
-      stack.push_back(n.right);
-    } else if (instances_[n.instance].bvh->occluded(toLocal(instances_[n.instance], world_ray),
+      stack[sp++] = n.left;
+      stack[sp++] = n.right;
+    } else if (instances_[n.instance].bvh->occluded(toLocal(to_local_[n.instance], world_ray),
                                                     t_min, t_max)) {
       return true;
     }
@@ -778,18 +782,19 @@ void InstanceBvh::intersectAll(const Ray& world_ray, float t_min, float t_max,
   out.clear();
   if (nodes_.empty()) return;
   const PreparedRay r(world_ray);
-  std::vector<int32_t> stack{0};
+  int32_t stack[kInstanceStack];
+  int sp = 0;
+  stack[sp++] = 0;
   std::vector<RayHit> hits;
-  while (!stack.empty()) {
-    const Node& n = nodes_[size_t(stack.back())];
-    stack.pop_back();
+  while (sp > 0) {
+    const Node& n = nodes_[size_t(stack[--sp])];
     if (!rayBox(r, n.box, t_min, t_max)) continue;
     if (n.instance == kNoHit) {
-      stack.push_back(n.left);
-      stack.push_back(n.right);
+      stack[sp++] = n.left;
+      stack[sp++] = n.right;
       continue;
     }
-    instances_[n.instance].bvh->intersectAll(toLocal(instances_[n.instance], world_ray), t_min,
+    instances_[n.instance].bvh->intersectAll(toLocal(to_local_[n.instance], world_ray), t_min,
                                              t_max, hits);
     for (const RayHit& h : hits) out.push_back({h, n.instance});
   }

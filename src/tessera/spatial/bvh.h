@@ -208,6 +208,7 @@ class InstanceBvh {
     uint32_t instance = kNoHit;     // leaf
   };
   std::vector<BvhInstance> instances_;
+  std::vector<Transform> to_local_;  // world → model of each instance
   std::vector<Node> nodes_;
 };
 
