@@ -615,24 +615,32 @@ void RayPacket16::prepare() {
   const PreparedRay r0(Ray{{ox[0], oy[0], oz[0]}, {dx[0], dy[0], dz[0]}});
   kx = r0.kx, ky = r0.ky, kz = r0.kz;
   const float* d[3] = {dx, dy, dz};
-  coherent = true;
+  // Branch-free lane loops (vectorised by the compiler), PreparedRay's formulas per lane.
+  int same = 0;
+  const bool neg0 = d[kz][0] < 0;
   for (int k = 0; k < 16; ++k) {
     const float ax = std::abs(dx[k]), ay = std::abs(dy[k]), az = std::abs(dz[k]);
     const int z = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2);
-    coherent = coherent && z == kz && (d[kz][k] < 0) == (d[kz][0] < 0);
+    same += (z == kz) & ((d[kz][k] < 0) == neg0);
   }
-  for (int k = 0; k < 16; ++k) {
+  coherent = same == 16;
+  auto inv = [](float x) {
     // PreparedRay's reciprocal: a huge finite value of the right sign for |x| < 1e-30.
-    ix[k] = std::abs(dx[k]) < 1e-30f ? (std::signbit(dx[k]) ? -1e30f : 1e30f) : 1.0f / dx[k];
-    iy[k] = std::abs(dy[k]) < 1e-30f ? (std::signbit(dy[k]) ? -1e30f : 1e30f) : 1.0f / dy[k];
-    iz[k] = std::abs(dz[k]) < 1e-30f ? (std::signbit(dz[k]) ? -1e30f : 1e30f) : 1.0f / dz[k];
-  }
+    const float huge = std::signbit(x) ? -1e30f : 1e30f;
+    const float safe = std::abs(x) < 1e-30f ? 1.0f : x;
+    return std::abs(x) < 1e-30f ? huge : 1.0f / safe;
+  };
+  for (int k = 0; k < 16; ++k) ix[k] = inv(dx[k]), iy[k] = inv(dy[k]), iz[k] = inv(dz[k]);
   if (!coherent) return;  // traced one by one from prepared(k)
+  const float* dkx = d[kx];
+  const float* dky = d[ky];
+  const float* dkz = d[kz];
   for (int k = 0; k < 16; ++k) {
-    const float dkz = d[kz][k];
-    sx[k] = dkz != 0 ? d[kx][k] / dkz : 0;
-    sy[k] = dkz != 0 ? d[ky][k] / dkz : 0;
-    sz[k] = dkz != 0 ? 1.0f / dkz : 1;
+    const bool zero = dkz[k] == 0;
+    const float den = zero ? 1.0f : dkz[k];
+    sx[k] = zero ? 0.0f : dkx[k] / den;
+    sy[k] = zero ? 0.0f : dky[k] / den;
+    sz[k] = zero ? 1.0f : 1.0f / den;
   }
 }
 
