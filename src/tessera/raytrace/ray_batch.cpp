@@ -40,30 +40,13 @@ void primaryPacket(const Camera& cam, int x0, int y0, int nx, int ny, RayPacket1
     p.prepare();
     return;
   }
-  const float w = float(cam.imageWidth()), h = float(cam.imageHeight());
-  const float l = cam.viewportLeft(), r = cam.viewportRight();
-  const float b = cam.viewportBottom(), t = cam.viewportTop(), n = cam.nearDistance();
-  const Vec3f L = cam.left(), U = cam.up(), D = cam.direction(), E = cam.eye();
-  const float dnx = D.x * n, dny = D.y * n, dnz = D.z * n;
-  // Branch-free over all 16 lanes (unused lanes repeat pixel 0), so the compiler vectorises
-  // it; each lane is pickRay's arithmetic in pickRay's order.
-  alignas(64) float px[16], py[16];
-  for (int k = 0; k < 16; ++k) {
-    const int i = k < p.count ? k : 0;
-    px[k] = float(x0 + i % nx) + 0.5f;
-    py[k] = float(y0 + i / nx) + 0.5f;
-  }
-  for (int k = 0; k < 16; ++k) {
-    const float xp = 2 * px[k] / w - 1, yp = 1 - 2 * py[k] / h;
-    const float cx = l + (xp + 1) * 0.5f * (r - l), cy = b + (yp + 1) * 0.5f * (t - b);
-    const float dx = L.x * cx + U.x * cy + dnx, dy = L.y * cx + U.y * cy + dny,
-                dz = L.z * cx + U.z * cy + dnz;
-    const float len = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const float div = len > 0 ? len : 1.0f;  // normalize() leaves a zero vector as it is
-    p.ox[k] = E.x, p.oy[k] = E.y, p.oz[k] = E.z;
-    p.dx[k] = dx / div, p.dy[k] = dy / div, p.dz[k] = dz / div;
-  }
-  p.prepare();
+  PinholeRays c;
+  c.width = float(cam.imageWidth()), c.height = float(cam.imageHeight());
+  c.l = cam.viewportLeft(), c.r = cam.viewportRight();
+  c.b = cam.viewportBottom(), c.t = cam.viewportTop();
+  c.left = cam.left(), c.up = cam.up(), c.eye = cam.eye();
+  c.dir_near = cam.direction() * cam.nearDistance();
+  p.setPinhole(c, x0, y0, nx, ny);
 }
 
 }  // namespace

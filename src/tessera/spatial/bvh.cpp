@@ -611,37 +611,19 @@ void RayPacket16::set(int k, const Ray& ray) {
 void RayPacket16::prepare() {
   for (int k = count; k < 16; ++k)
     ox[k] = ox[0], oy[k] = oy[0], oz[k] = oz[0], dx[k] = dx[0], dy[k] = dy[0], dz[k] = dz[0];
-  // The permutation of ray 0; the packet is coherent when every ray has it.
-  const PreparedRay r0(Ray{{ox[0], oy[0], oz[0]}, {dx[0], dy[0], dz[0]}});
-  kx = r0.kx, ky = r0.ky, kz = r0.kz;
-  const float* d[3] = {dx, dy, dz};
-  // Branch-free lane loops (vectorised by the compiler), PreparedRay's formulas per lane.
-  int same = 0;
-  const bool neg0 = d[kz][0] < 0;
+  detail::preparePacket16(*this);
+}
+
+void RayPacket16::setPinhole(const PinholeRays& camera, int x0, int y0, int nx, int ny) {
+  count = nx * ny;
+  alignas(64) float px[16], py[16];
   for (int k = 0; k < 16; ++k) {
-    const float ax = std::abs(dx[k]), ay = std::abs(dy[k]), az = std::abs(dz[k]);
-    const int z = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2);
-    same += (z == kz) & ((d[kz][k] < 0) == neg0);
+    const int i = k < count ? k : 0;  // unused lanes repeat pixel 0
+    px[k] = float(x0 + i % nx) + 0.5f;
+    py[k] = float(y0 + i / nx) + 0.5f;
   }
-  coherent = same == 16;
-  auto inv = [](float x) {
-    // PreparedRay's reciprocal: a huge finite value of the right sign for |x| < 1e-30.
-    const float huge = std::signbit(x) ? -1e30f : 1e30f;
-    const float safe = std::abs(x) < 1e-30f ? 1.0f : x;
-    return std::abs(x) < 1e-30f ? huge : 1.0f / safe;
-  };
-  for (int k = 0; k < 16; ++k) ix[k] = inv(dx[k]), iy[k] = inv(dy[k]), iz[k] = inv(dz[k]);
-  if (!coherent) return;  // traced one by one from prepared(k)
-  const float* dkx = d[kx];
-  const float* dky = d[ky];
-  const float* dkz = d[kz];
-  for (int k = 0; k < 16; ++k) {
-    const bool zero = dkz[k] == 0;
-    const float den = zero ? 1.0f : dkz[k];
-    sx[k] = zero ? 0.0f : dkx[k] / den;
-    sy[k] = zero ? 0.0f : dky[k] / den;
-    sz[k] = zero ? 1.0f : 1.0f / den;
-  }
+  detail::pinholePacket16(camera, px, py, *this);
+  detail::preparePacket16(*this);
 }
 
 PreparedRay RayPacket16::prepared(int k) const {

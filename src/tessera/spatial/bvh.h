@@ -93,6 +93,14 @@ struct alignas(64) BvhBlock4 {
   uint32_t id[4];
 };
 
+// A pinhole camera's primary rays in plain numbers (scene/camera.h's pickRay: the ray from the
+// eye through pixel position (x, y) of a width × height image, viewport l, r, b, t on the near
+// plane), so packets can be generated without the camera type.
+struct PinholeRays {
+  float width = 1, height = 1, l = -1, r = 1, b = -1, t = 1;
+  Vec3f left{1, 0, 0}, up{0, 1, 0}, dir_near{0, 0, 1} /* D · n */, eye{0, 0, 0};
+};
+
 // Sixteen rays cast together (4 × 4 pixels of a camera): SoA origins, directions and their
 // prepared forms. coherent: all share the watertight test's axis permutation (kx, ky, kz), as
 // neighbouring primary rays nearly always do; otherwise they are cast one by one.
@@ -108,6 +116,9 @@ struct alignas(64) RayPacket16 {
   // (the same floats), and the unused lanes padded with ray 0.
   void set(int k, const Ray& ray);
   void prepare();
+  // The rays of pixels (x0 + i, y0 + j), i < nx, j < ny, nx · ny ≤ 16 (row-major) through their
+  // centres, by pickRay's arithmetic (the same floats), prepared.
+  void setPinhole(const PinholeRays& camera, int x0, int y0, int nx, int ny);
   PreparedRay prepared(int k) const;
 };
 

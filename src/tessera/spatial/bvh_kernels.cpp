@@ -345,6 +345,85 @@ void Intersect16(const BvhView& bvh, const RayPacket16& p, RayHit* hits) {
   for (int k = 0; k < p.count; ++k) hits[k] = RayHit{best_t[k], best_id[k], best_u[k], best_v[k]};
 }
 
+// ---- packets: PreparedRay's and pickRay's formulas over the lanes ----
+
+void PreparePacket16(RayPacket16& p) {
+  const hn::CappedTag<float, 16> d;
+  const size_t lanes = hn::Lanes(d);
+  const PreparedRay r0(Ray{{p.ox[0], p.oy[0], p.oz[0]}, {p.dx[0], p.dy[0], p.dz[0]}});
+  p.kx = r0.kx, p.ky = r0.ky, p.kz = r0.kz;
+  float* dir[3] = {p.dx, p.dy, p.dz};
+  const auto tiny = hn::Set(d, 1e-30f), huge = hn::Set(d, 1e30f), one = hn::Set(d, 1.0f);
+  const auto zero = hn::Zero(d);
+  const bool neg0 = dir[p.kz][0] < 0;
+  bool coherent = true;
+  for (size_t k = 0; k < 16; k += lanes) {
+    const auto x = hn::Load(d, p.dx + k), y = hn::Load(d, p.dy + k), z = hn::Load(d, p.dz + k);
+    const auto ax = hn::Abs(x), ay = hn::Abs(y), az = hn::Abs(z);
+    // kz = ax > ay ? (ax > az ? 0 : 2) : (ay > az ? 1 : 2), as PreparedRay picks it.
+    const auto x_gt_y = hn::Gt(ax, ay);
+    const auto is0 = hn::And(x_gt_y, hn::Gt(ax, az));
+    const auto is1 = hn::AndNot(x_gt_y, hn::Gt(ay, az));
+    const auto is2 = hn::Not(hn::Or(is0, is1));
+    const auto kz_ok = p.kz == 0 ? is0 : (p.kz == 1 ? is1 : is2);
+    const auto dkz = hn::Load(d, dir[p.kz] + k);
+    const auto sign_ok = neg0 ? hn::Lt(dkz, zero) : hn::Not(hn::Lt(dkz, zero));
+    coherent = coherent && hn::AllTrue(d, hn::And(kz_ok, sign_ok));
+    auto inv = [&](hn::Vec<decltype(d)> v) {
+      const auto small = hn::Lt(hn::Abs(v), tiny);
+      return hn::IfThenElse(small, hn::CopySign(huge, v),
+                            hn::Div(one, hn::IfThenElse(small, one, v)));
+    };
+    hn::Store(inv(x), d, p.ix + k);
+    hn::Store(inv(y), d, p.iy + k);
+    hn::Store(inv(z), d, p.iz + k);
+  }
+  p.coherent = coherent;
+  if (!coherent) return;  // traced one by one from prepared(k)
+  for (size_t k = 0; k < 16; k += lanes) {
+    const auto dkz = hn::Load(d, dir[p.kz] + k);
+    const auto is_zero = hn::Eq(dkz, zero);
+    const auto den = hn::IfThenElse(is_zero, one, dkz);
+    hn::Store(hn::IfThenElse(is_zero, zero, hn::Div(hn::Load(d, dir[p.kx] + k), den)), d, p.sx + k);
+    hn::Store(hn::IfThenElse(is_zero, zero, hn::Div(hn::Load(d, dir[p.ky] + k), den)), d, p.sy + k);
+    hn::Store(hn::IfThenElse(is_zero, one, hn::Div(one, den)), d, p.sz + k);
+  }
+}
+
+void PinholePacket16(const PinholeRays& c, const float* px, const float* py, RayPacket16& p) {
+  const hn::CappedTag<float, 16> d;
+  const size_t lanes = hn::Lanes(d);
+  const auto one = hn::Set(d, 1.0f), two = hn::Set(d, 2.0f), half = hn::Set(d, 0.5f);
+  const auto w = hn::Set(d, c.width), h = hn::Set(d, c.height);
+  const auto l = hn::Set(d, c.l), rl = hn::Set(d, c.r - c.l);
+  const auto b = hn::Set(d, c.b), tb = hn::Set(d, c.t - c.b);
+  for (size_t k = 0; k < 16; k += lanes) {
+    // xp = 2x/w − 1, yp = 1 − 2y/h; cx = l + (xp + 1)·½·(r − l), cy = b + (yp + 1)·½·(t − b);
+    // dir = (L·cx + U·cy) + D·n, normalised unless zero — pickRay's operations in its order.
+    const auto xp = hn::Sub(hn::Div(hn::Mul(two, hn::Load(d, px + k)), w), one);
+    const auto yp = hn::Sub(one, hn::Div(hn::Mul(two, hn::Load(d, py + k)), h));
+    const auto cx = hn::Add(l, hn::Mul(hn::Mul(hn::Add(xp, one), half), rl));
+    const auto cy = hn::Add(b, hn::Mul(hn::Mul(hn::Add(yp, one), half), tb));
+    const auto dx =
+        hn::Add(hn::Add(hn::Mul(hn::Set(d, c.left.x), cx), hn::Mul(hn::Set(d, c.up.x), cy)),
+                hn::Set(d, c.dir_near.x));
+    const auto dy =
+        hn::Add(hn::Add(hn::Mul(hn::Set(d, c.left.y), cx), hn::Mul(hn::Set(d, c.up.y), cy)),
+                hn::Set(d, c.dir_near.y));
+    const auto dz =
+        hn::Add(hn::Add(hn::Mul(hn::Set(d, c.left.z), cx), hn::Mul(hn::Set(d, c.up.z), cy)),
+                hn::Set(d, c.dir_near.z));
+    const auto len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz)));
+    const auto div = hn::IfThenElse(hn::Gt(len, hn::Zero(d)), len, one);
+    hn::Store(hn::Div(dx, div), d, p.dx + k);
+    hn::Store(hn::Div(dy, div), d, p.dy + k);
+    hn::Store(hn::Div(dz, div), d, p.dz + k);
+    hn::Store(hn::Set(d, c.eye.x), d, p.ox + k);
+    hn::Store(hn::Set(d, c.eye.y), d, p.oy + k);
+    hn::Store(hn::Set(d, c.eye.z), d, p.oz + k);
+  }
+}
+
 }  // namespace tessera::detail::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -354,6 +433,17 @@ namespace tessera::detail {
 HWY_EXPORT(Intersect1);
 HWY_EXPORT(Occluded1);
 HWY_EXPORT(Intersect16);
+HWY_EXPORT(PreparePacket16);
+HWY_EXPORT(PinholePacket16);
+
+void preparePacket16(RayPacket16& packet) {
+  HWY_DYNAMIC_DISPATCH(PreparePacket16)(packet);
+}
+
+void pinholePacket16(const PinholeRays& camera, const float px[16], const float py[16],
+                     RayPacket16& packet) {
+  HWY_DYNAMIC_DISPATCH(PinholePacket16)(camera, px, py, packet);
+}
 
 void bvhIntersect1(const BvhView& bvh, const PreparedRay& ray, float t_min, float t_max,
                    RayHit& hit) {

@@ -28,4 +28,9 @@ bool bvhOccluded1(const BvhView& bvh, const PreparedRay& ray, float t_min, float
 // (RayPacket16::coherent), else the caller traces them one by one.
 void bvhIntersect16(const BvhView& bvh, const RayPacket16& packet, RayHit hits[16]);
 
+// RayPacket16::prepare and setPinhole over the lanes.
+void preparePacket16(RayPacket16& packet);
+void pinholePacket16(const PinholeRays& camera, const float px[16], const float py[16],
+                     RayPacket16& packet);
+
 }  // namespace tessera::detail
