@@ -21,30 +21,47 @@ constexpr size_t kParallelThreshold =
 constexpr int kMaxSahDepth = 48;  // deeper, split at the median (bounds the depth)
 constexpr int kStackSize = 256;   // ≥ 3 · depth + 1 of any tree build() makes
 
-float area(const Aabb& b) {
-  if (b.isEmpty()) return 0;
-  const Vec3f e = b.extent();
-  return 2 * (e.x * e.y + e.y * e.z + e.z * e.x);
+[[gnu::always_inline]] inline float area(const Aabb& b) {
+  const float ex = b.max.x - b.min.x, ey = b.max.y - b.min.y, ez = b.max.z - b.min.z;
+  if (!(ex >= 0 && ey >= 0 && ez >= 0)) return 0;  // empty
+  return 2 * (ex * ey + ey * ez + ez * ex);
 }
 
 // A triangle during the build: its box, centroid and id. The build partitions these in place,
 // so each range stays contiguous in memory.
-struct Prim {
-  Aabb box;
-  Vec3f centre;
-  uint32_t id;
-};
+using detail::BuildBin;
+using detail::BuildPrim;
+using Prim = BuildPrim;
+
+Aabb primBox(const Prim& p) {
+  Aabb b;
+  b.min = {p.lo[0], p.lo[1], p.lo[2]};
+  b.max = {p.hi[0], p.hi[1], p.hi[2]};
+  return b;
+}
+Vec3f primCentre(const Prim& p) {
+  return {p.c[0], p.c[1], p.c[2]};
+}
+Aabb binBox(const BuildBin& b) {
+  if (b.count == 0) return {};
+  Aabb a;
+  a.min = {b.lo[0], b.lo[1], b.lo[2]};
+  a.max = {b.hi[0], b.hi[1], b.hi[2]};
+  return a;
+}
+Aabb binCentres(const BuildBin& b) {
+  if (b.count == 0) return {};
+  Aabb a;
+  a.min = {b.clo[0], b.clo[1], b.clo[2]};
+  a.max = {b.chi[0], b.chi[1], b.chi[2]};
+  return a;
+}
 
 // The binary tree during the build: a leaf holds prims[first, first + count).
 struct BinNode {
   Aabb box;
   uint32_t left = 0, right = 0;   // indices in the same list (inner)
   uint32_t first = 0, count = 0;  // leaf when count > 0
-};
-
-struct Bin {
-  Aabb box, centres;
-  uint32_t count = 0;
 };
 
 struct Builder {
@@ -77,24 +94,15 @@ struct Builder {
       // Binned SAH: one pass puts every primitive in a bin of each axis with extent.
       // Fewer bins for small ranges (their set-up would cost more than the binning).
       const int nb = int(std::min<uint32_t>(kBins, std::max<uint32_t>(4, n)));
-      // Per-thread scratch, reset for the bins in use (it is consumed before the recursion).
-      static thread_local std::array<std::array<Bin, kBins>, 3> bins;
-      for (auto& axis_bins : bins)
-        for (int b = 0; b < nb; ++b) axis_bins[size_t(b)] = Bin{};
-      float lo[3], scale[3];
+      // Per-thread scratch (consumed before the recursion); the SIMD kernel resets and fills
+      // the nb bins of each axis.
+      static thread_local std::array<std::array<BuildBin, kBins>, 3> bins;
+      alignas(16) float lo[4] = {0, 0, 0, 0}, scale[4] = {0, 0, 0, 0};
       for (int a = 0; a < 3; ++a) {
         lo[a] = centres.min[a];
         scale[a] = ext[a] > 0 ? float(nb) * (1.0f - 1e-6f) / ext[a] : 0;
       }
-      for (uint32_t i = begin; i < end; ++i) {
-        const Prim& p = prims[i];
-        for (int a = 0; a < 3; ++a) {
-          Bin& bin = bins[a][size_t(binOf(p.centre[a], lo[a], scale[a], nb))];
-          bin.box.extend(p.box);
-          bin.centres.extend(p.centre);
-          ++bin.count;
-        }
-      }
+      detail::binPrims(prims.data() + begin, end - begin, lo, scale, nb, bins[0].data());
       float best_cost = std::numeric_limits<float>::infinity();
       int best_axis = -1, best_split = 0;
       for (int a = 0; a < 3; ++a) {
@@ -105,14 +113,14 @@ struct Builder {
         Aabb acc;
         uint32_t cnt = 0;
         for (int b = nb - 1; b > 0; --b) {
-          acc.extend(bins[a][size_t(b)].box);
+          acc.extend(binBox(bins[a][size_t(b)]));
           cnt += bins[a][size_t(b)].count;
           right_area[size_t(b)] = area(acc), right_n[size_t(b)] = cnt;
         }
         acc = Aabb{};
         cnt = 0;
         for (int b = 0; b + 1 < nb; ++b) {
-          acc.extend(bins[a][size_t(b)].box);
+          acc.extend(binBox(bins[a][size_t(b)]));
           cnt += bins[a][size_t(b)].count;
           if (cnt == 0 || right_n[size_t(b) + 1] == 0) continue;
           const float cost =
@@ -134,12 +142,12 @@ struct Builder {
         const float l = lo[best_axis], sc = scale[best_axis];
         const Prim* split = std::partition(
             prims.data() + begin, prims.data() + end,
-            [&](const Prim& p) { return binOf(p.centre[best_axis], l, sc, nb) < best_split; });
+            [&](const Prim& p) { return binOf(p.c[best_axis], l, sc, nb) < best_split; });
         mid = uint32_t(split - prims.data());
         for (int b = 0; b < nb; ++b) {
-          const Bin& bin = bins[size_t(best_axis)][size_t(b)];
-          (b < best_split ? left_box : right_box).extend(bin.box);
-          (b < best_split ? left_centres : right_centres).extend(bin.centres);
+          const BuildBin& bin = bins[size_t(best_axis)][size_t(b)];
+          (b < best_split ? left_box : right_box).extend(binBox(bin));
+          (b < best_split ? left_centres : right_centres).extend(binCentres(bin));
         }
       }
     }
@@ -149,13 +157,13 @@ struct Builder {
       mid = begin + n / 2;
       std::nth_element(prims.data() + begin, prims.data() + mid, prims.data() + end,
                        [&](const Prim& a, const Prim& b) {
-                         const float ca = a.centre[axis], cb = b.centre[axis];
+                         const float ca = a.c[axis], cb = b.c[axis];
                          return ca < cb || (ca == cb && a.id < b.id);
                        });
       for (uint32_t i = begin; i < mid; ++i)
-        left_box.extend(prims[i].box), left_centres.extend(prims[i].centre);
+        left_box.extend(primBox(prims[i])), left_centres.extend(primCentre(prims[i]));
       for (uint32_t i = mid; i < end; ++i)
-        right_box.extend(prims[i].box), right_centres.extend(prims[i].centre);
+        right_box.extend(primBox(prims[i])), right_centres.extend(primCentre(prims[i]));
     }
     if (options.parallel && n > kParallelThreshold) {
       std::vector<BinNode> l, r;
@@ -402,23 +410,28 @@ Expected<TriangleBvh> TriangleBvh::build(std::span<const Vec3f> positions,
     tri = {positions[i0], positions[i1], positions[i2], uint32_t(t)};
     if (!finite(tri.v0) || !finite(tri.v1) || !finite(tri.v2))
       return Status::errorf("BVH: triangle {} has a non-finite vertex coordinate", t);
-    prims[t].box = triangleBox(tri);
-    prims[t].centre = prims[t].box.center();
-    prims[t].id = uint32_t(t);
-    bvh.bounds_.extend(prims[t].box);
-    centres.extend(prims[t].centre);
+    const Aabb box = triangleBox(tri);
+    const Vec3f centre = box.center();
+    Prim& p = prims[t];
+    for (int a = 0; a < 3; ++a) p.lo[a] = box.min[a], p.hi[a] = box.max[a], p.c[a] = centre[a];
+    p.id = uint32_t(t);
+    p.hi[3] = p.c[3] = 0;
+    bvh.bounds_.extend(box);
+    centres.extend(centre);
   }
   bvh.indices_.assign(indices.begin(), indices.end());
   if (n == 0) return bvh;
   std::vector<BinNode> bin;
-  bin.reserve(2 * n / std::max(1, options.max_leaf) + 16);
+  bin.reserve(2 * n);  // a binary tree with n leaves at most has 2n − 1 nodes
   Builder builder{prims, options};
   builder.build(0, uint32_t(n), bvh.bounds_, centres, 0, bin);
   bvh.stats_.sah_cost = sahCost(bin, options);
   // Triangles in leaf order, padded to whole blocks.
   std::vector<BvhTriangle> input = std::move(bvh.triangles_);
   bvh.triangles_.clear();
-  bvh.triangles_.reserve(n + n / 2 + 4);
+  size_t padded = 0;
+  for (const BinNode& b : bin) padded += (size_t(b.count) + 3) / 4 * 4;
+  bvh.triangles_.reserve(padded);
   LeafWriter leaves{prims, input, bvh.triangles_};
   uint32_t depth = 0;
   if (bin[0].count) {

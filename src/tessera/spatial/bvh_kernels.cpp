@@ -345,6 +345,43 @@ void Intersect16(const BvhView& bvh, const RayPacket16& p, RayHit* hits) {
   for (int k = 0; k < p.count; ++k) hits[k] = RayHit{best_t[k], best_id[k], best_u[k], best_v[k]};
 }
 
+// ---- build: binning ----
+
+void BinPrims(const BuildPrim* prims, uint32_t n, const float* lo, const float* scale, int nb,
+              BuildBin* bins) {
+  const hn::CappedTag<float, 4> d;
+  const hn::RebindToSigned<decltype(d)> di;
+  const size_t lanes = hn::Lanes(d);
+  const float inf = std::numeric_limits<float>::infinity();
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < nb; ++b) {
+      BuildBin& bin = bins[a * 16 + b];
+      for (int k = 0; k < 4; ++k) bin.lo[k] = bin.clo[k] = inf, bin.hi[k] = bin.chi[k] = -inf;
+      bin.count = 0;
+    }
+  const auto top = hn::Set(di, nb - 1);
+  alignas(16) int32_t idx[4];
+  for (uint32_t i = 0; i < n; ++i) {
+    const BuildPrim& p = prims[i];
+    for (size_t k = 0; k < 4; k += lanes) {
+      const auto c = hn::Load(d, p.c + k);
+      const auto rel = hn::Mul(hn::Sub(c, hn::Load(d, lo + k)), hn::Load(d, scale + k));
+      hn::Store(hn::Min(hn::ConvertTo(di, rel), top), di, idx + k);
+    }
+    for (int a = 0; a < 3; ++a) {
+      BuildBin& bin = bins[a * 16 + idx[a]];
+      for (size_t k = 0; k < 4; k += lanes) {
+        const auto c = hn::Load(d, p.c + k);
+        hn::Store(hn::Min(hn::Load(d, bin.lo + k), hn::LoadU(d, p.lo + k)), d, bin.lo + k);
+        hn::Store(hn::Max(hn::Load(d, bin.hi + k), hn::Load(d, p.hi + k)), d, bin.hi + k);
+        hn::Store(hn::Min(hn::Load(d, bin.clo + k), c), d, bin.clo + k);
+        hn::Store(hn::Max(hn::Load(d, bin.chi + k), c), d, bin.chi + k);
+      }
+      ++bin.count;
+    }
+  }
+}
+
 // ---- packets: PreparedRay's and pickRay's formulas over the lanes ----
 
 void PreparePacket16(RayPacket16& p) {
@@ -435,6 +472,12 @@ HWY_EXPORT(Occluded1);
 HWY_EXPORT(Intersect16);
 HWY_EXPORT(PreparePacket16);
 HWY_EXPORT(PinholePacket16);
+HWY_EXPORT(BinPrims);
+
+void binPrims(const BuildPrim* prims, uint32_t n, const float lo[4], const float scale[4], int nb,
+              BuildBin* bins) {
+  HWY_DYNAMIC_DISPATCH(BinPrims)(prims, n, lo, scale, nb, bins);
+}
 
 void preparePacket16(RayPacket16& packet) {
   HWY_DYNAMIC_DISPATCH(PreparePacket16)(packet);

@@ -28,6 +28,24 @@ bool bvhOccluded1(const BvhView& bvh, const PreparedRay& ray, float t_min, float
 // (RayPacket16::coherent), else the caller traces them one by one.
 void bvhIntersect16(const BvhView& bvh, const RayPacket16& packet, RayHit hits[16]);
 
+// The build's primitives and bins (bvh.cpp), in lanes: x, y, z and a fourth lane (the id in
+// BuildPrim::lo's place, unused in the bins).
+struct alignas(16) BuildPrim {
+  float lo[3];
+  uint32_t id;
+  float hi[4];
+  float c[4];  // the box centre, (lo + hi) · ½
+};
+struct alignas(16) BuildBin {
+  float lo[4], hi[4], clo[4], chi[4];  // the primitives' box and their centres' box
+  uint32_t count;
+};
+
+// Resets bins[a · 16 + b] for b < nb and puts each of the n primitives in the bin of its centre
+// on each axis a, bin = min(nb − 1, int((c[a] − lo[a]) · scale[a])) (bvh.cpp's binOf).
+void binPrims(const BuildPrim* prims, uint32_t n, const float lo[4], const float scale[4], int nb,
+              BuildBin* bins);
+
 // RayPacket16::prepare and setPinhole over the lanes.
 void preparePacket16(RayPacket16& packet);
 void pinholePacket16(const PinholeRays& camera, const float px[16], const float py[16],
