@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <numbers>
 #include <random>
 
 #include "hsr_scenes.h"
@@ -274,6 +275,46 @@ TEST(Appel, TrianglesOutsideTheViewDoNotMisleadPropagation) {
   const Agreement a = compareWithRayCasting(scene, r, false, "grid");
   EXPECT_GT(a.hidden, 0u);
   EXPECT_LE(a.wrong_qi, a.samples / 200);
+}
+
+TEST(Appel, BoxesRestingOnTheGroundShowAllTheirVisibleEdges) {
+  // Boxes standing exactly on the top face y = 0 of a ground slab, turned about y so their
+  // bottom corners stay at y = 0 exactly, seen from above-front, one partly behind another.
+  // Their bottom corners lie in the ground's plane, where q_edge − q_ground is rounding noise
+  // of either sign: the brute force at such a corner (within the tolerance: not behind the
+  // ground) and the piercing test along an edge ending there must agree, or every edge QI is
+  // propagated to from that corner is off by one (the default scene's tetrahedron and box lost
+  // most of their visible edges that way).
+  HsrTestScene s;
+  test::addMesh(s, triangulate(box({-7, -0.4f, -5}, {7, 0, 4}).value()), {},
+                {0.8f, 0.8f, 0.75f, 1});
+  struct Spec {
+    Vec3f at;
+    float yaw_degrees;
+    Vec3f half;  // half width, height, half depth
+  };
+  const Spec specs[] = {
+      {{-4.2f, 0, 0.6f}, 0, {0.8f, 1.3f, 0.6f}},   {{-1.6f, 0, -0.8f}, 25, {0.7f, 0.9f, 0.9f}},
+      {{-1.1f, 0, 1.6f}, 60, {0.4f, 0.5f, 0.4f}},  {{1.5f, 0, 0.2f}, 75, {1.0f, 0.7f, 0.5f}},
+      {{4.1f, 0, -1.2f}, 110, {0.6f, 1.6f, 0.6f}}, {{3.6f, 0, 1.9f}, 145, {0.9f, 0.4f, 0.3f}}};
+  for (const Spec& b : specs) {
+    const float c = std::cos(b.yaw_degrees * std::numbers::pi_v<float> / 180);
+    const float sn = std::sin(b.yaw_degrees * std::numbers::pi_v<float> / 180);
+    const Transform t{Mat3f::fromRows({c, 0, sn}, {0, 1, 0}, {-sn, 0, c}), 1, b.at};
+    const PolygonMesh solid =
+        box({-b.half.x, 0, -b.half.z}, {b.half.x, b.half.y, b.half.z}).value();
+    test::addMesh(s, triangulate(solid), t, {0.7f, 0.5f, 0.3f, 1});
+  }
+  test::defaultLights(s);
+  s.camera = test::hsrCamera({1.2f, 5.5f, 9.5f}, {0, 0.4f, 0}, 320, 200);
+  const HsrScene scene = s.build();
+  const HiddenLineResult r = appelHiddenLines(scene);
+  EXPECT_EQ(r.stats.inconsistencies, 0u);
+  const Agreement a = compareWithRayCasting(scene, r, false, "resting");
+  EXPECT_GT(a.hidden, 0u);
+  EXPECT_EQ(a.wrong_visibility, 0u);
+  EXPECT_EQ(a.wrong_qi, 0u);
+  for (const HiddenLineSegment& p : r.pieces) EXPECT_GE(p.qi, 0) << p.edge;
 }
 
 TEST(Appel, HiddenPiecesHavePositiveQiAndVisibleOnesNone) {

@@ -397,28 +397,50 @@ void Appel::crossings(uint32_t ei, const HiddenLineEdge& e, double lo, double hi
     out.push_back({s, towards * c.net});
   });
   // Piercings: where the edge passes through an occluder (interpenetrating objects) it goes
-  // behind that face or comes out in front of it without crossing a contour. Along the edge
-  // g(s) = q_edge(s) − q_face(p(s)) is linear (both are affine on the screen); its zero s*,
-  // inside the face's projection, changes QI by +1 if the edge goes behind (g falls), −1 else.
+  // behind that face or comes out in front of it without crossing a contour. The event must be
+  // the change of the very predicate bruteForceQi counts at the vertices, nearer(a, b) with
+  // a = q_face(p(s)) and b = q_edge(s), tolerance and all: else an end lying in the face's plane
+  // (an object resting on the ground), where a − b is rounding noise of either sign, would be
+  // given a piercing that the brute force at that vertex does not see, and every edge QI is
+  // propagated to from there would be off by one. For a ≥ b, max(|a|, |b|) = max(a, −b), and
+  // for a < b neither side holds, so
+  //   a − b > τ·max(|a|, |b|)  ⟺  min(h₊, h₋) > 0,  h₊ = (1 − τ)·a − b,  h₋ = a − (1 − τ)·b,
+  // both linear in s (a and b are affine on the screen). q has one sign over the view volume
+  // (1/z > 0, or −z < 0 for a positive near distance), where one of the two decides alone: the
+  // state changes at most once along the edge, at the zero of that one; an end within the
+  // tolerance of the plane counts as in front, as at the vertex. +1 where the edge goes behind.
+  const double k = 1 - opt_.depth_tolerance;
   const double qmin = std::min(q0, q1), qmax = std::max(q0, q1);
   face_grid_.visit(xmin, ymin, xmax, ymax, ei, [&](uint32_t fi) {
     const Face& f = faces_[fi];
     if (f.xmax < xmin || f.xmin > xmax || f.ymax < ymin || f.ymin > ymax) return;
-    if (f.qmax < qmin || f.qmin > qmax) return;
+    // A change inside the face has a ∈ [qmin, qmax] of the face, b in the edge's range, and
+    // min(h₊, h₋) = 0 there; none if the face is wholly farther, or wholly nearer beyond the
+    // tolerance (the predicate grows with a and falls with b).
+    if (f.qmax < qmin || nearer(f.qmin, qmax)) return;
     bool shares = false;
     for (uint32_t v : f.v) shares = shares || v == e.v0 || v == e.v1;
     if (shares) return;
-    const double g0 = q0 - (f.qa * p0.x + f.qb * p0.y + f.qc);
-    const double g1 = q1 - (f.qa * p1.x + f.qb * p1.y + f.qc);
-    if (!((g0 > 0 && g1 < 0) || (g0 < 0 && g1 > 0))) return;
-    const double s = g0 / (g0 - g1);
+    const double a0 = f.qa * p0.x + f.qb * p0.y + f.qc, a1 = f.qa * p1.x + f.qb * p1.y + f.qc;
+    const double hp0 = k * a0 - q0, hp1 = k * a1 - q1;  // h₊ at the ends
+    const double hm0 = a0 - k * q0, hm1 = a1 - k * q1;  // h₋
+    const bool behind0 = std::min(hp0, hm0) > 0, behind1 = std::min(hp1, hm1) > 0;
+    if (behind0 == behind1) return;
+    // The zero of whichever of h₊, h₋ changes sign; of both (mixed signs of q) the first one
+    // going out, the last one going in.
+    double s = behind0 ? 1 : 0;
+    for (const auto& [h0, h1] : {std::pair(hp0, hp1), std::pair(hm0, hm1)}) {
+      if ((h0 > 0) == (h1 > 0)) continue;
+      const double z = h0 / (h0 - h1);
+      s = behind0 ? std::min(s, z) : std::max(s, z);
+    }
     if (!(s > lo && s < hi)) return;
     const Vec2d p{p0.x + s * dp.x, p0.y + s * dp.y};
-    const double a0 = cross2(sub(f.p[1], p), sub(f.p[2], p));
-    const double a1 = cross2(sub(f.p[2], p), sub(f.p[0], p));
-    const double a2 = cross2(sub(f.p[0], p), sub(f.p[1], p));
-    if (!((a0 > 0 && a1 > 0 && a2 > 0) || (a0 < 0 && a1 < 0 && a2 < 0))) return;
-    out.push_back({s, g0 > 0 ? 1 : -1});
+    const double w0 = cross2(sub(f.p[1], p), sub(f.p[2], p));
+    const double w1 = cross2(sub(f.p[2], p), sub(f.p[0], p));
+    const double w2 = cross2(sub(f.p[0], p), sub(f.p[1], p));
+    if (!((w0 > 0 && w1 > 0 && w2 > 0) || (w0 < 0 && w1 < 0 && w2 < 0))) return;
+    out.push_back({s, behind0 ? -1 : 1});
   });
   std::sort(out.begin(), out.end());
 }

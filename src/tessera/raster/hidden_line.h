@@ -32,7 +32,9 @@
 //      both start at v's depth); along e, QI changes by σ·net at every crossing with a contour
 //      not sharing a vertex with e where the contour is nearer, and by ±1 where e pierces an
 //      occluder (interpenetrating objects: e goes behind the face or comes out in front without
-//      crossing a contour — an event Appel's solids never have); at the far end the incident
+//      crossing a contour — an event Appel's solids never have), judged by step 2's predicate,
+//      tolerance included, so an end lying in the face's plane (an object resting on the
+//      ground) is not behind it, along the edge as at the vertex; at the far end the incident
 //      occluders there are taken off again to give QI of the next vertex.
 // Crossings are half-open on the contour edge (u ∈ [0, 1)) so a line through a contour vertex
 // counts once. Propagation runs only through the image [0, W] × [0, H]: edges are cut to it
