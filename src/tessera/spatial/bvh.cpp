@@ -68,6 +68,9 @@ struct Builder {
   std::span<Prim> prims;
   const BvhOptions& options;
 
+  // Triangles are tested four at a time (a leaf block): the SAH counts blocks, not triangles.
+  static float blocks(uint32_t n) { return float((n + 3) / 4); }
+
   static int binOf(float c, float lo, float scale, int bins) {
     return std::min(bins - 1, int((c - lo) * scale));
   }
@@ -124,7 +127,7 @@ struct Builder {
           cnt += bins[a][size_t(b)].count;
           if (cnt == 0 || right_n[size_t(b) + 1] == 0) continue;
           const float cost =
-              area(acc) * float(cnt) + right_area[size_t(b) + 1] * float(right_n[size_t(b) + 1]);
+              area(acc) * blocks(cnt) + right_area[size_t(b) + 1] * blocks(right_n[size_t(b) + 1]);
           if (cost < best_cost) best_cost = cost, best_axis = a, best_split = b + 1;
         }
       }
@@ -132,7 +135,7 @@ struct Builder {
       const float split_cost =
           options.traversal_cost +
           (node_area > 0 ? best_cost / node_area : float(n)) * options.intersection_cost;
-      const float leaf_cost = float(n) * options.intersection_cost;
+      const float leaf_cost = blocks(n) * options.intersection_cost;
       if (best_axis < 0) {
         median = true;
       } else if (n <= uint32_t(max_leaf) && leaf_cost <= split_cost) {

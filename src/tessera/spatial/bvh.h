@@ -36,9 +36,9 @@ namespace tessera {
 inline constexpr uint32_t kNoHit = UINT32_MAX;
 
 struct BvhOptions {
-  int max_leaf = 4;             // triangles per leaf at most (1..15)
-  float traversal_cost = 1.0f;  // SAH cost of visiting a node, in triangle tests
-  float intersection_cost = 1.0f;
+  int max_leaf = 12;               // triangles per leaf at most (1..15), tested in blocks of 4
+  float traversal_cost = 1.5f;     // SAH cost of visiting a node, in 4-triangle block tests
+  float intersection_cost = 1.0f;  // of testing one block of 4 triangles
   bool parallel = true;  // build the halves of large ranges on several threads (same tree)
 };
 
