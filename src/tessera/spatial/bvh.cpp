@@ -2,6 +2,7 @@
 // "Optimization structures", seed 004 "Ray casting". See bvh.h.
 #include "tessera/spatial/bvh.h"
 
+#include "tessera/core/parallel.h"
 #include "tessera/spatial/detail/bvh_kernels.h"
 
 #include <tbb/parallel_invoke.h>
@@ -71,10 +72,6 @@ struct Builder {
   // Triangles are tested four at a time (a leaf block): the SAH counts blocks, not triangles.
   static float blocks(uint32_t n) { return float((n + 3) / 4); }
 
-  static int binOf(float c, float lo, float scale, int bins) {
-    return std::min(bins - 1, int((c - lo) * scale));
-  }
-
   // Builds prims[begin, end) (box: their union, centres: their centroids' box) into `out`,
   // its root at the returned index.
   uint32_t build(uint32_t begin, uint32_t end, const Aabb& box, const Aabb& centres, int depth,
@@ -142,10 +139,9 @@ struct Builder {
         out[index].first = begin, out[index].count = n;
         return index;
       } else {
-        const float l = lo[best_axis], sc = scale[best_axis];
         const Prim* split = std::partition(
             prims.data() + begin, prims.data() + end,
-            [&](const Prim& p) { return binOf(p.c[best_axis], l, sc, nb) < best_split; });
+            [&](const Prim& p) { return int((p.bins >> (8 * best_axis)) & 0xff) < best_split; });
         mid = uint32_t(split - prims.data());
         for (int b = 0; b < nb; ++b) {
           const BuildBin& bin = bins[size_t(best_axis)][size_t(b)];
@@ -404,23 +400,48 @@ Expected<TriangleBvh> TriangleBvh::build(std::span<const Vec3f> positions,
   bvh.triangle_count_ = n;
   std::vector<Prim> prims(n);
   Aabb centres;
-  for (size_t t = 0; t < n; ++t) {
-    const uint32_t i0 = indices[3 * t], i1 = indices[3 * t + 1], i2 = indices[3 * t + 2];
-    if (i0 >= positions.size() || i1 >= positions.size() || i2 >= positions.size())
-      return Status::errorf("BVH: triangle {} has a vertex index out of range (of {} vertices)", t,
-                            positions.size());
-    BvhTriangle& tri = bvh.triangles_[t];
-    tri = {positions[i0], positions[i1], positions[i2], uint32_t(t)};
-    if (!finite(tri.v0) || !finite(tri.v1) || !finite(tri.v2))
+  // The primitives, in parallel over fixed chunks: per-chunk bounds and the first bad
+  // triangle of each chunk, reduced in chunk order (the same answer on any thread count).
+  constexpr size_t kGrain = 8192;
+  const size_t chunks = chunkCount(n, kGrain);
+  std::vector<Aabb> chunk_bounds(chunks), chunk_centres(chunks);
+  std::vector<size_t> chunk_bad(chunks, SIZE_MAX);
+  parallelFor(n, kGrain, [&](size_t begin, size_t end) {
+    const size_t c = begin / kGrain;
+    for (size_t t = begin; t < end; ++t) {
+      const uint32_t i0 = indices[3 * t], i1 = indices[3 * t + 1], i2 = indices[3 * t + 2];
+      BvhTriangle& tri = bvh.triangles_[t];
+      if (i0 >= positions.size() || i1 >= positions.size() || i2 >= positions.size()) {
+        chunk_bad[c] = t;
+        return;
+      }
+      tri = {positions[i0], positions[i1], positions[i2], uint32_t(t)};
+      if (!finite(tri.v0) || !finite(tri.v1) || !finite(tri.v2)) {
+        chunk_bad[c] = t;
+        return;
+      }
+      const Aabb box = triangleBox(tri);
+      const Vec3f centre = box.center();
+      Prim& p = prims[t];
+      for (int a = 0; a < 3; ++a) p.lo[a] = box.min[a], p.hi[a] = box.max[a], p.c[a] = centre[a];
+      p.id = uint32_t(t);
+      p.bins = 0;
+      p.c[3] = 0;
+      chunk_bounds[c].extend(box);
+      chunk_centres[c].extend(centre);
+    }
+  });
+  for (size_t c = 0; c < chunks; ++c) {
+    if (chunk_bad[c] != SIZE_MAX) {
+      const size_t t = chunk_bad[c];
+      const uint32_t* idx = indices.data() + 3 * t;
+      if (idx[0] >= positions.size() || idx[1] >= positions.size() || idx[2] >= positions.size())
+        return Status::errorf("BVH: triangle {} has a vertex index out of range (of {} vertices)",
+                              t, positions.size());
       return Status::errorf("BVH: triangle {} has a non-finite vertex coordinate", t);
-    const Aabb box = triangleBox(tri);
-    const Vec3f centre = box.center();
-    Prim& p = prims[t];
-    for (int a = 0; a < 3; ++a) p.lo[a] = box.min[a], p.hi[a] = box.max[a], p.c[a] = centre[a];
-    p.id = uint32_t(t);
-    p.hi[3] = p.c[3] = 0;
-    bvh.bounds_.extend(box);
-    centres.extend(centre);
+    }
+    bvh.bounds_.extend(chunk_bounds[c]);
+    centres.extend(chunk_centres[c]);
   }
   bvh.indices_.assign(indices.begin(), indices.end());
   if (n == 0) return bvh;

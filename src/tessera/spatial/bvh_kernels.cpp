@@ -347,7 +347,7 @@ void Intersect16(const BvhView& bvh, const RayPacket16& p, RayHit* hits) {
 
 // ---- build: binning ----
 
-void BinPrims(const BuildPrim* prims, uint32_t n, const float* lo, const float* scale, int nb,
+void BinPrims(BuildPrim* prims, uint32_t n, const float* lo, const float* scale, int nb,
               BuildBin* bins) {
   const hn::CappedTag<float, 4> d;
   const hn::RebindToSigned<decltype(d)> di;
@@ -362,7 +362,7 @@ void BinPrims(const BuildPrim* prims, uint32_t n, const float* lo, const float* 
   const auto top = hn::Set(di, nb - 1);
   alignas(16) int32_t idx[4];
   for (uint32_t i = 0; i < n; ++i) {
-    const BuildPrim& p = prims[i];
+    BuildPrim& p = prims[i];
     for (size_t k = 0; k < 4; k += lanes) {
       const auto c = hn::Load(d, p.c + k);
       const auto rel = hn::Mul(hn::Sub(c, hn::Load(d, lo + k)), hn::Load(d, scale + k));
@@ -379,6 +379,7 @@ void BinPrims(const BuildPrim* prims, uint32_t n, const float* lo, const float* 
       }
       ++bin.count;
     }
+    p.bins = uint32_t(idx[0]) | uint32_t(idx[1]) << 8 | uint32_t(idx[2]) << 16;
   }
 }
 
@@ -474,7 +475,7 @@ HWY_EXPORT(PreparePacket16);
 HWY_EXPORT(PinholePacket16);
 HWY_EXPORT(BinPrims);
 
-void binPrims(const BuildPrim* prims, uint32_t n, const float lo[4], const float scale[4], int nb,
+void binPrims(BuildPrim* prims, uint32_t n, const float lo[4], const float scale[4], int nb,
               BuildBin* bins) {
   HWY_DYNAMIC_DISPATCH(BinPrims)(prims, n, lo, scale, nb, bins);
 }

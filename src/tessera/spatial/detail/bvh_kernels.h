@@ -33,8 +33,9 @@ void bvhIntersect16(const BvhView& bvh, const RayPacket16& packet, RayHit hits[1
 struct alignas(16) BuildPrim {
   float lo[3];
   uint32_t id;
-  float hi[4];
-  float c[4];  // the box centre, (lo + hi) · ½
+  float hi[3];
+  uint32_t bins;  // binPrims' bin on axis a in byte a (read by the partition)
+  float c[4];     // the box centre, (lo + hi) · ½
 };
 struct alignas(16) BuildBin {
   float lo[4], hi[4], clo[4], chi[4];  // the primitives' box and their centres' box
@@ -42,8 +43,8 @@ struct alignas(16) BuildBin {
 };
 
 // Resets bins[a · 16 + b] for b < nb and puts each of the n primitives in the bin of its centre
-// on each axis a, bin = min(nb − 1, int((c[a] − lo[a]) · scale[a])) (bvh.cpp's binOf).
-void binPrims(const BuildPrim* prims, uint32_t n, const float lo[4], const float scale[4], int nb,
+// on each axis a, bin = min(nb − 1, int((c[a] − lo[a]) · scale[a])), recorded in its `bins`.
+void binPrims(BuildPrim* prims, uint32_t n, const float lo[4], const float scale[4], int nb,
               BuildBin* bins);
 
 // RayPacket16::prepare and setPinhole over the lanes.
