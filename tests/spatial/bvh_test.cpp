@@ -46,8 +46,8 @@ Ray randomRay(std::mt19937& rng) {
   return {o, d};
 }
 
-void expectSameAsBruteForce(const TriangleMesh& m, const TriangleBvh& bvh, uint32_t seed,
-                            int rays, int min_hits) {
+void expectSameAsBruteForce(const TriangleMesh& m, const TriangleBvh& bvh, uint32_t seed, int rays,
+                            int min_hits) {
   std::mt19937 rng(seed);
   int hits = 0;
   for (int i = 0; i < rays; ++i) {
@@ -220,8 +220,8 @@ TEST(Bvh, SameTreeOnAnyThreadCount) {
     two = TriangleBvh::build(m).value();
   }
   ASSERT_EQ(one.nodes().size(), two.nodes().size());
-  EXPECT_EQ(0, std::memcmp(one.nodes().data(), two.nodes().data(),
-                           one.nodes().size() * sizeof(BvhNode4)));
+  EXPECT_EQ(
+      0, std::memcmp(one.nodes().data(), two.nodes().data(), one.nodes().size() * sizeof(BvhNode)));
   for (size_t i = 0; i < one.triangles().size(); ++i)
     ASSERT_EQ(one.triangles()[i].id, two.triangles()[i].id);
 }

@@ -20,7 +20,7 @@ constexpr int kBins = 16;
 constexpr size_t kParallelThreshold =
     8192;                         // ranges larger than this build their halves in parallel
 constexpr int kMaxSahDepth = 48;  // deeper, split at the median (bounds the depth)
-constexpr int kStackSize = 256;   // ≥ 3 · depth + 1 of any tree build() makes
+constexpr int kStackSize = 1024;  // ≥ (kBvhWidth − 1) · depth + 1 of any tree build() makes
 
 [[gnu::always_inline]] inline float area(const Aabb& b) {
   const float ex = b.max.x - b.min.x, ey = b.max.y - b.min.y, ez = b.max.z - b.min.z;
@@ -205,14 +205,14 @@ int32_t leafRef(uint32_t first, uint32_t count) {
   return ~int32_t((first << 4) | (count - 1));
 }
 
-void setSlot(BvhNode4& n, int k, const Aabb& b, int32_t ref) {
+void setSlot(BvhNode& n, int k, const Aabb& b, int32_t ref) {
   n.lo_x[k] = b.min.x, n.hi_x[k] = b.max.x;
   n.lo_y[k] = b.min.y, n.hi_y[k] = b.max.y;
   n.lo_z[k] = b.min.z, n.hi_z[k] = b.max.z;
   n.child[k] = ref;
 }
 
-void clearSlot(BvhNode4& n, int k) {
+void clearSlot(BvhNode& n, int k) {
   constexpr float inf = std::numeric_limits<float>::infinity();
   n.lo_x[k] = n.lo_y[k] = n.lo_z[k] = inf;
   n.hi_x[k] = n.hi_y[k] = n.hi_z[k] = -inf;
@@ -236,13 +236,13 @@ struct LeafWriter {
 };
 
 // Emits binary node b (inner) as a 4-wide node at the end of `out`; returns its index.
-int32_t collapse(const std::vector<BinNode>& bin, uint32_t b, std::vector<BvhNode4>& out,
+int32_t collapse(const std::vector<BinNode>& bin, uint32_t b, std::vector<BvhNode>& out,
                  std::vector<int32_t>& parents, int32_t parent, uint32_t depth, uint32_t& max_depth,
                  LeafWriter& leaves) {
   max_depth = std::max(max_depth, depth);
-  std::array<uint32_t, 4> kids{bin[b].left, bin[b].right, 0, 0};
+  std::array<uint32_t, kBvhWidth> kids{bin[b].left, bin[b].right};
   int n = 2;
-  while (n < 4) {
+  while (n < kBvhWidth) {
     int best = -1;
     float best_area = -1;
     for (int k = 0; k < n; ++k)
@@ -256,7 +256,7 @@ int32_t collapse(const std::vector<BinNode>& bin, uint32_t b, std::vector<BvhNod
   const int32_t index = int32_t(out.size());
   out.push_back({});
   parents.push_back(parent);
-  for (int k = n; k < 4; ++k) clearSlot(out[index], k);
+  for (int k = n; k < kBvhWidth; ++k) clearSlot(out[index], k);
   for (int k = 0; k < n; ++k) {
     const BinNode& c = bin[kids[k]];
     const int32_t ref =
@@ -282,8 +282,8 @@ bool finite(const Vec3f& p) {
 // Slab test of the ray against the four boxes of n: entry distances in t0, a bit per box hit
 // within [t_min, t_max]. The far distance is widened by 2 ulp-ish (Ize 2013) so a ray through
 // an edge shared by two boxes enters at least one.
-inline unsigned slabs4(const BvhNode4& n, const PreparedRay& r, float t_min, float t_max,
-                       float t0[4]) {
+inline unsigned slabs(const BvhNode& n, const PreparedRay& r, float t_min, float t_max,
+                      float t0[kBvhWidth]) {
   const float ox = r.origin.x, oy = r.origin.y, oz = r.origin.z;
   const float ix = r.inv_direction.x, iy = r.inv_direction.y, iz = r.inv_direction.z;
   const bool nx = ix < 0, ny = iy < 0, nz = iz < 0;
@@ -293,8 +293,8 @@ inline unsigned slabs4(const BvhNode4& n, const PreparedRay& r, float t_min, flo
   const float* fyp = ny ? n.lo_y : n.hi_y;
   const float* nzp = nz ? n.hi_z : n.lo_z;
   const float* fzp = nz ? n.lo_z : n.hi_z;
-  float near[4], far[4];
-  for (int k = 0; k < 4; ++k) {
+  float near[kBvhWidth], far[kBvhWidth];
+  for (int k = 0; k < kBvhWidth; ++k) {
     const float a = (nxp[k] - ox) * ix, b = (nyp[k] - oy) * iy, c = (nzp[k] - oz) * iz;
     const float d = (fxp[k] - ox) * ix, e = (fyp[k] - oy) * iy, f = (fzp[k] - oz) * iz;
     float tn = a > b ? a : b;
@@ -307,7 +307,7 @@ inline unsigned slabs4(const BvhNode4& n, const PreparedRay& r, float t_min, flo
     near[k] = tn, far[k] = tf;
   }
   unsigned mask = 0;
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < kBvhWidth; ++k) {
     t0[k] = near[k];
     mask |= unsigned(near[k] <= far[k]) << k;
   }
@@ -320,9 +320,9 @@ struct StackEntry {
 };
 
 // Pushes the children of n in `mask` so the nearest is popped first.
-inline void pushChildren(const BvhNode4& n, unsigned mask, const float t0[4], StackEntry* stack,
-                         int& sp) {
-  StackEntry hit[4];
+inline void pushChildren(const BvhNode& n, unsigned mask, const float t0[kBvhWidth],
+                         StackEntry* stack, int& sp) {
+  StackEntry hit[kBvhWidth];
   int count = 0;
   for (; mask; mask &= mask - 1) {
     const int k = __builtin_ctz(mask);
@@ -507,9 +507,9 @@ RayHit TriangleBvh::intersectScalar(const Ray& ray, float t_min, float t_max) co
     const StackEntry e = stack[--sp];
     if (e.t > best) continue;
     if (e.ref >= 0) {
-      const BvhNode4& n = nodes_[size_t(e.ref)];
-      float t0[4];
-      const unsigned mask = slabs4(n, r, t_min, best, t0);
+      const BvhNode& n = nodes_[size_t(e.ref)];
+      float t0[kBvhWidth];
+      const unsigned mask = slabs(n, r, t_min, best, t0);
       if (mask) pushChildren(n, mask, t0, stack, sp);
     } else {
       const uint32_t packed = uint32_t(~e.ref);
@@ -538,9 +538,9 @@ void TriangleBvh::intersectAll(const Ray& ray, float t_min, float t_max,
   while (sp > 0) {
     const StackEntry e = stack[--sp];
     if (e.ref >= 0) {
-      const BvhNode4& n = nodes_[size_t(e.ref)];
-      float t0[4];
-      unsigned mask = slabs4(n, r, t_min, t_max, t0);
+      const BvhNode& n = nodes_[size_t(e.ref)];
+      float t0[kBvhWidth];
+      unsigned mask = slabs(n, r, t_min, t_max, t0);
       for (; mask; mask &= mask - 1) stack[sp++] = {n.child[__builtin_ctz(mask)], 0};
     } else {
       const uint32_t packed = uint32_t(~e.ref);
@@ -565,8 +565,8 @@ void TriangleBvh::overlapping(const Aabb& box, std::vector<uint32_t>& out) const
   while (sp > 0) {
     const int32_t ref = stack[--sp];
     if (ref >= 0) {
-      const BvhNode4& n = nodes_[size_t(ref)];
-      for (int k = 0; k < 4; ++k)
+      const BvhNode& n = nodes_[size_t(ref)];
+      for (int k = 0; k < kBvhWidth; ++k)
         if (n.child[k] != kEmptyChild && n.lo_x[k] <= box.max.x && box.min.x <= n.hi_x[k] &&
             n.lo_y[k] <= box.max.y && box.min.y <= n.hi_y[k] && n.lo_z[k] <= box.max.z &&
             box.min.z <= n.hi_z[k])
@@ -601,9 +601,9 @@ Status TriangleBvh::refit(std::span<const Vec3f> positions) {
     for (uint32_t i = first; i < first + count; ++i) b.extend(triangleBox(triangles_[i]));
     return b;
   };
-  auto nodeBox = [&](const BvhNode4& n) {
+  auto nodeBox = [&](const BvhNode& n) {
     Aabb b;
-    for (int k = 0; k < 4; ++k)
+    for (int k = 0; k < kBvhWidth; ++k)
       if (n.child[k] != kEmptyChild) {
         b.extend(Vec3f{n.lo_x[k], n.lo_y[k], n.lo_z[k]});
         b.extend(Vec3f{n.hi_x[k], n.hi_y[k], n.hi_z[k]});
@@ -612,8 +612,8 @@ Status TriangleBvh::refit(std::span<const Vec3f> positions) {
   };
   // Children come after their parent in the array: a reverse pass sees them first.
   for (size_t i = nodes_.size(); i-- > 0;) {
-    BvhNode4& n = nodes_[i];
-    for (int k = 0; k < 4; ++k) {
+    BvhNode& n = nodes_[i];
+    for (int k = 0; k < kBvhWidth; ++k) {
       if (n.child[k] == kEmptyChild) continue;
       setSlot(n, k, n.child[k] < 0 ? leafBox(n.child[k]) : nodeBox(nodes_[size_t(n.child[k])]),
               n.child[k]);

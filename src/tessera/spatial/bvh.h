@@ -9,8 +9,8 @@
 // in parallel, each into its own node list spliced in a fixed order, so the tree — and every
 // query answer — is the same on any thread count. The binary tree is then collapsed into a
 // 4-wide tree (each node opens its largest-area children until it has four), stored as a
-// compact array of 128-byte nodes with the children's boxes in structure-of-arrays form, so a
-// ray tests four boxes in one pass of four-lane arithmetic.
+// compact array of 256-byte nodes with the children's boxes in structure-of-arrays form, so a
+// ray tests eight boxes in one pass of eight-lane arithmetic.
 //
 // Queries: closest hit and any hit of a ray (watertight ray/triangle test of Woop, Benthin and
 // Wald 2013: no ray passes between two triangles sharing an edge; ties in t broken by the
@@ -68,14 +68,18 @@ struct BvhStats {
   double build_ms = 0;
 };
 
-// One 4-wide node: the boxes of up to four children and their references. A child reference
+// Children per node: eight boxes tested in one pass of eight lanes (AVX2, AVX-512; two passes
+// of four on SSE4).
+inline constexpr int kBvhWidth = 8;
+
+// One node: the boxes of up to kBvhWidth children and their references. A child reference
 // ≥ 0 is an inner node; a negative one is a leaf, ~ref = (first block << 4) | (count − 1): its
 // count triangles fill ⌈count/4⌉ consecutive blocks; kEmptyChild marks an unused slot (its box
 // is empty, so no ray enters it).
-struct alignas(64) BvhNode4 {
-  float lo_x[4], hi_x[4], lo_y[4], hi_y[4], lo_z[4], hi_z[4];
-  int32_t child[4];
-  uint32_t pad[4];
+struct alignas(64) BvhNode {
+  float lo_x[kBvhWidth], hi_x[kBvhWidth], lo_y[kBvhWidth], hi_y[kBvhWidth], lo_z[kBvhWidth],
+      hi_z[kBvhWidth];
+  int32_t child[kBvhWidth];
 };
 inline constexpr int32_t kEmptyChild = std::numeric_limits<int32_t>::min();
 
@@ -160,7 +164,7 @@ class TriangleBvh {
   Aabb bounds() const { return bounds_; }
   size_t triangleCount() const { return triangle_count_; }
   const BvhStats& stats() const { return stats_; }
-  std::span<const BvhNode4> nodes() const { return nodes_; }
+  std::span<const BvhNode> nodes() const { return nodes_; }
   std::span<const BvhTriangle> triangles() const { return triangles_; }  // leaf order, padded
   std::span<const BvhBlock4> blocks() const { return blocks_; }
   // The root reference (an inner node 0, or a leaf for a tree of ≤ max_leaf triangles;
@@ -168,7 +172,7 @@ class TriangleBvh {
   int32_t root() const { return root_; }
 
  private:
-  std::vector<BvhNode4> nodes_;
+  std::vector<BvhNode> nodes_;
   std::vector<BvhTriangle> triangles_;  // 4 per block
   std::vector<BvhBlock4> blocks_;
   size_t triangle_count_ = 0;

@@ -25,9 +25,9 @@ struct KernelEntry {
 
 // Pushes the children in `mask` (bit k: child k, entry distance t0[k]) so the nearest pops
 // first.
-inline void pushNearestLast(const BvhNode4& n, unsigned mask, const float t0[4], KernelEntry* stack,
-                            int& sp) {
-  KernelEntry hit[4];
+inline void pushNearestLast(const BvhNode& n, unsigned mask, const float t0[kBvhWidth],
+                            KernelEntry* stack, int& sp) {
+  KernelEntry hit[kBvhWidth];
   int count = 0;
   for (; mask; mask &= mask - 1) {
     const int k = __builtin_ctz(mask);
@@ -60,11 +60,11 @@ namespace hn = hwy::HWY_NAMESPACE;
 
 // ---- one ray: four boxes, then four triangles, per pass ----
 
-// Entry distances of the four children in t0, and a bit per child entered within
+// Entry distances of the kBvhWidth children in t0, and a bit per child entered within
 // [t_min, t_max].
 template <class D>
-inline unsigned Slabs4(D d, const BvhNode4& n, const PreparedRay& r, float t_min, float t_max,
-                       float* t0) {
+inline unsigned Slabs(D d, const BvhNode& n, const PreparedRay& r, float t_min, float t_max,
+                      float* t0) {
   const size_t lanes = hn::Lanes(d);
   const bool nx = r.inv_direction.x < 0, ny = r.inv_direction.y < 0, nz = r.inv_direction.z < 0;
   const float* nxp = nx ? n.hi_x : n.lo_x;
@@ -78,7 +78,7 @@ inline unsigned Slabs4(D d, const BvhNode4& n, const PreparedRay& r, float t_min
              iz = hn::Set(d, r.inv_direction.z);
   const auto tmin = hn::Set(d, t_min), tmax = hn::Set(d, t_max), widen = hn::Set(d, kFarWiden);
   unsigned mask = 0;
-  for (size_t k = 0; k < 4; k += lanes) {
+  for (size_t k = 0; k < size_t(kBvhWidth); k += lanes) {
     const auto a = hn::Mul(hn::Sub(hn::LoadU(d, nxp + k), ox), ix);
     const auto b = hn::Mul(hn::Sub(hn::LoadU(d, nyp + k), oy), iy);
     const auto c = hn::Mul(hn::Sub(hn::LoadU(d, nzp + k), oz), iz);
@@ -92,7 +92,7 @@ inline unsigned Slabs4(D d, const BvhNode4& n, const PreparedRay& r, float t_min
     hn::StoreMaskBits(d, hn::Le(tn, tf), bits);
     mask |= unsigned(bits[0]) << k;
   }
-  return mask & 15u;
+  return mask & ((1u << kBvhWidth) - 1);
 }
 
 // The four triangles of block b against one ray; updates `hit` (nearer, or as near with a
@@ -158,18 +158,19 @@ inline bool Block4(D d, const BvhBlock4& b, const PreparedRay& r, float t_min, f
 }
 
 void Intersect1(const BvhView& bvh, const PreparedRay& r, float t_min, float t_max, RayHit& hit) {
-  const hn::CappedTag<float, 4> d;
+  const hn::CappedTag<float, kBvhWidth> dn;  // nodes
+  const hn::CappedTag<float, 4> d;           // leaf blocks
   KernelEntry stack[kKernelStack];
   int sp = 0;
   stack[sp++] = {bvh.root, t_min};
   float best = t_max;
-  alignas(16) float t0[4];
+  alignas(32) float t0[kBvhWidth];
   while (sp > 0) {
     const KernelEntry e = stack[--sp];
     if (e.t > best) continue;
     if (e.ref >= 0) {
-      const BvhNode4& n = bvh.nodes[size_t(e.ref)];
-      const unsigned mask = Slabs4(d, n, r, t_min, best, t0);
+      const BvhNode& n = bvh.nodes[size_t(e.ref)];
+      const unsigned mask = Slabs(dn, n, r, t_min, best, t0);
       if (mask) pushNearestLast(n, mask, t0, stack, sp);
       continue;
     }
@@ -181,16 +182,17 @@ void Intersect1(const BvhView& bvh, const PreparedRay& r, float t_min, float t_m
 }
 
 bool Occluded1(const BvhView& bvh, const PreparedRay& r, float t_min, float t_max) {
-  const hn::CappedTag<float, 4> d;
+  const hn::CappedTag<float, kBvhWidth> dn;  // nodes
+  const hn::CappedTag<float, 4> d;           // leaf blocks
   int32_t stack[kKernelStack];
   int sp = 0;
   stack[sp++] = bvh.root;
-  alignas(16) float t0[4];
+  alignas(32) float t0[kBvhWidth];
   while (sp > 0) {
     const int32_t ref = stack[--sp];
     if (ref >= 0) {
-      const BvhNode4& n = bvh.nodes[size_t(ref)];
-      for (unsigned mask = Slabs4(d, n, r, t_min, t_max, t0); mask; mask &= mask - 1)
+      const BvhNode& n = bvh.nodes[size_t(ref)];
+      for (unsigned mask = Slabs(dn, n, r, t_min, t_max, t0); mask; mask &= mask - 1)
         stack[sp++] = n.child[__builtin_ctz(mask)];
       continue;
     }
@@ -231,10 +233,10 @@ void Intersect16(const BvhView& bvh, const RayPacket16& p, RayHit* hits) {
     const KernelEntry e = stack[--sp];
     if (e.t > far) continue;
     if (e.ref >= 0) {
-      const BvhNode4& n = bvh.nodes[size_t(e.ref)];
+      const BvhNode& n = bvh.nodes[size_t(e.ref)];
       unsigned mask = 0;
-      float t0[4];
-      for (int c = 0; c < 4; ++c) {
+      float t0[kBvhWidth];
+      for (int c = 0; c < kBvhWidth; ++c) {
         if (n.child[c] == kEmptyChild) continue;
         const auto lx = hn::Set(d, n.lo_x[c]), hx = hn::Set(d, n.hi_x[c]);
         const auto ly = hn::Set(d, n.lo_y[c]), hy = hn::Set(d, n.hi_y[c]);

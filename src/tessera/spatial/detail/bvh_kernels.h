@@ -14,7 +14,7 @@
 namespace tessera::detail {
 
 struct BvhView {
-  const BvhNode4* nodes = nullptr;
+  const BvhNode* nodes = nullptr;
   const BvhBlock4* blocks = nullptr;
   int32_t root = kEmptyChild;
 };
