@@ -3,7 +3,7 @@
 // balancing, slow traversal; kd-tree: better balancing, fast traversal, more complex
 // construction): the octree, the kd-tree in its three build modes (spatial median, object
 // median, SAH) and the uniform grid (3D-DDA), with the module's BVH (spatial/bvh.h: binned SAH,
-// 4-wide nodes) as the peer beside them and the brute force as the floor. One thread.
+// 8-wide nodes) as the peer beside them and the brute force as the floor. One thread.
 //
 // Mesh: a torus of 400 × 125 × 2 = 100,000 triangles. Rays: 4096 from a sphere of radius 4
 // around it, aimed at random points of its bounding box (about 70% hit). Every structure

@@ -1,4 +1,4 @@
-// Binned-SAH BVH build, collapse to 4-wide nodes, refit and ray/box queries — seed 000
+// Binned-SAH BVH build, collapse to 8-wide nodes, refit and ray/box queries — seed 000
 // "Optimization structures", seed 004 "Ray casting". See bvh.h.
 #include "tessera/spatial/bvh.h"
 
@@ -235,7 +235,7 @@ struct LeafWriter {
   }
 };
 
-// Emits binary node b (inner) as a 4-wide node at the end of `out`; returns its index.
+// Emits binary node b (inner) as a kBvhWidth-wide node at the end of `out`; returns its index.
 int32_t collapse(const std::vector<BinNode>& bin, uint32_t b, std::vector<BvhNode>& out,
                  std::vector<int32_t>& parents, int32_t parent, uint32_t depth, uint32_t& max_depth,
                  LeafWriter& leaves) {
@@ -279,7 +279,7 @@ bool finite(const Vec3f& p) {
   return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
 }
 
-// Slab test of the ray against the four boxes of n: entry distances in t0, a bit per box hit
+// Slab test of the ray against the kBvhWidth boxes of n: entry distances in t0, a bit per box hit
 // within [t_min, t_max]. The far distance is widened by 2 ulp-ish (Ize 2013) so a ray through
 // an edge shared by two boxes enters at least one.
 inline unsigned slabs(const BvhNode& n, const PreparedRay& r, float t_min, float t_max,

@@ -8,7 +8,7 @@
 // that does not pay or ≤ max_leaf triangles remain). The two halves of large ranges are built
 // in parallel, each into its own node list spliced in a fixed order, so the tree — and every
 // query answer — is the same on any thread count. The binary tree is then collapsed into a
-// 4-wide tree (each node opens its largest-area children until it has four), stored as a
+// 8-wide tree (each node opens its largest-area children until it has eight), stored as a
 // compact array of 256-byte nodes with the children's boxes in structure-of-arrays form, so a
 // ray tests eight boxes in one pass of eight-lane arithmetic.
 //
@@ -61,9 +61,9 @@ struct PreparedRay {
 };
 
 struct BvhStats {
-  uint32_t nodes = 0;   // 4-wide nodes
+  uint32_t nodes = 0;   // kBvhWidth-wide nodes
   uint32_t leaves = 0;  // leaf slots
-  uint32_t depth = 0;   // of the 4-wide tree
+  uint32_t depth = 0;   // of the kBvhWidth-wide tree
   double sah_cost = 0;  // of the binary tree, relative to one triangle test
   double build_ms = 0;
 };

@@ -58,7 +58,7 @@ HWY_BEFORE_NAMESPACE();
 namespace tessera::detail::HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// ---- one ray: four boxes, then four triangles, per pass ----
+// ---- one ray: eight boxes, then four triangles, per pass ----
 
 // Entry distances of the kBvhWidth children in t0, and a bit per child entered within
 // [t_min, t_max].

@@ -1,6 +1,7 @@
 // The BVH's traversal kernels (spatial/bvh_kernels.cpp), written once with Highway and compiled
-// for every SIMD target with runtime dispatch: a single ray tests the four child boxes of a
-// node and the four triangles of a leaf block in one pass of four lanes; a packet of 16 rays
+// for every SIMD target with runtime dispatch: a single ray tests the eight child boxes of a
+// node in one pass of eight lanes and the four triangles of a leaf block in one of four; a
+// packet of 16 rays
 // (SIMD over the rays) walks the tree once for all of them. Every lane does exactly the
 // arithmetic of the scalar reference (intersectTriangle in bvh.cpp: the same operations in the
 // same order, no FMA), and ties are broken by triangle id, so a ray gets the same hit — the
