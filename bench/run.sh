@@ -13,3 +13,12 @@ for b in io_bench mesh_bench scene_bench cull_bench peer_obj_peer peer_vcache_pe
   echo "== $b"
   TESSERA_MESHES=${meshes:-${TESSERA_MESHES:-}} ./build-bench/$b "${args[@]}" 2>&1 | grep -E "_median|^Run|^CPU|^Load" || true
 done
+# Programs that print their own tables (medians inside): ray casting against Embree, the
+# hidden-surface comparison of docs/hidden-surface.md, and the spatial structures.
+for b in peer_raycast_peer hsr_table; do
+  echo "== $b"
+  [[ -x ./build-bench/$b ]] || { echo "(not built: a peer library is missing)"; continue; }
+  TESSERA_MESHES=${meshes:-${TESSERA_MESHES:-}} ./build-bench/$b
+done
+echo "== spatial_bench"
+./build-bench/spatial_bench "${args[@]}" 2>&1 | grep -E "_median|^Run|^CPU|^Load" || true
