@@ -356,6 +356,10 @@ int run(const RenderCliOptions& o) {
                         {"pixels_written", stats.hsr.pixels_written},
                         {"splits", stats.hsr.splits}};
     fmt::print("{}\n", j.dump());
+  } else if (ro.hidden_lines || ro.hsr != HsrMethod::kZBuffer) {
+    fmt::print("{}: {}x{}, {} ({} draw calls), {:.2f} ms per frame\n", o.output, width, height,
+               ro.hidden_lines ? "visible lines by Appel's method" : "--hsr " + o.hsr,
+               stats.draw_calls, median(times));
   } else {
     fmt::print(
         "{}: {}x{}, {} triangles ({} culled, {} clipped, {} rasterized), {} pixels "
