@@ -107,24 +107,18 @@ struct Builder {
       int best_axis = -1, best_split = 0;
       for (int a = 0; a < 3; ++a) {
         if (!(ext[a] > 0)) continue;
-        // Sweep: right-side areas from the right, then costs from the left.
-        std::array<float, kBins> right_area{};
+        // Sweep: the areas of every prefix and suffix of the bins, then the costs.
+        std::array<float, kBins> left_area, right_area;
+        detail::sweepBins(bins[size_t(a)].data(), nb, left_area.data(), right_area.data());
         std::array<uint32_t, kBins> right_n{};
-        Aabb acc;
         uint32_t cnt = 0;
-        for (int b = nb - 1; b > 0; --b) {
-          acc.extend(binBox(bins[a][size_t(b)]));
-          cnt += bins[a][size_t(b)].count;
-          right_area[size_t(b)] = area(acc), right_n[size_t(b)] = cnt;
-        }
-        acc = Aabb{};
+        for (int b = nb - 1; b > 0; --b) right_n[size_t(b)] = cnt += bins[a][size_t(b)].count;
         cnt = 0;
         for (int b = 0; b + 1 < nb; ++b) {
-          acc.extend(binBox(bins[a][size_t(b)]));
           cnt += bins[a][size_t(b)].count;
           if (cnt == 0 || right_n[size_t(b) + 1] == 0) continue;
-          const float cost =
-              area(acc) * blocks(cnt) + right_area[size_t(b) + 1] * blocks(right_n[size_t(b) + 1]);
+          const float cost = left_area[size_t(b)] * blocks(cnt) +
+                             right_area[size_t(b) + 1] * blocks(right_n[size_t(b) + 1]);
           if (cost < best_cost) best_cost = cost, best_axis = a, best_split = b + 1;
         }
       }

@@ -385,6 +385,34 @@ void BinPrims(BuildPrim* prims, uint32_t n, const float* lo, const float* scale,
   }
 }
 
+// bvh.cpp's area() of a box given as lanes (lo, hi).
+inline float laneArea(const float* lo, const float* hi) {
+  const float ex = hi[0] - lo[0], ey = hi[1] - lo[1], ez = hi[2] - lo[2];
+  if (!(ex >= 0 && ey >= 0 && ez >= 0)) return 0;
+  return 2 * (ex * ey + ey * ez + ez * ex);
+}
+
+void SweepBins(const BuildBin* bins, int nb, float* left_area, float* right_area) {
+  const hn::CappedTag<float, 4> d;
+  const size_t lanes = hn::Lanes(d);
+  const float inf = std::numeric_limits<float>::infinity();
+  alignas(16) float lo[4], hi[4];
+  for (int dir = 0; dir < 2; ++dir) {
+    for (size_t k = 0; k < 4; k += lanes) {
+      hn::Store(hn::Set(d, inf), d, lo + k);
+      hn::Store(hn::Set(d, -inf), d, hi + k);
+    }
+    for (int i = 0; i < nb; ++i) {
+      const int b = dir == 0 ? i : nb - 1 - i;
+      for (size_t k = 0; k < 4; k += lanes) {
+        hn::Store(hn::Min(hn::Load(d, lo + k), hn::Load(d, bins[b].lo + k)), d, lo + k);
+        hn::Store(hn::Max(hn::Load(d, hi + k), hn::Load(d, bins[b].hi + k)), d, hi + k);
+      }
+      (dir == 0 ? left_area : right_area)[b] = laneArea(lo, hi);
+    }
+  }
+}
+
 // ---- packets: PreparedRay's and pickRay's formulas over the lanes ----
 
 void PreparePacket16(RayPacket16& p) {
@@ -476,6 +504,11 @@ HWY_EXPORT(Intersect16);
 HWY_EXPORT(PreparePacket16);
 HWY_EXPORT(PinholePacket16);
 HWY_EXPORT(BinPrims);
+HWY_EXPORT(SweepBins);
+
+void sweepBins(const BuildBin* bins, int nb, float* left_area, float* right_area) {
+  HWY_DYNAMIC_DISPATCH(SweepBins)(bins, nb, left_area, right_area);
+}
 
 void binPrims(BuildPrim* prims, uint32_t n, const float lo[4], const float scale[4], int nb,
               BuildBin* bins) {

@@ -48,6 +48,10 @@ struct alignas(16) BuildBin {
 void binPrims(BuildPrim* prims, uint32_t n, const float lo[4], const float scale[4], int nb,
               BuildBin* bins);
 
+// The SAH sweep of one axis's nb bins: left_area[b] = area of the union of bins 0..b,
+// right_area[b] = of bins b..nb−1 (bvh.cpp's area(): 2(xy + yz + zx), 0 when empty).
+void sweepBins(const BuildBin* bins, int nb, float* left_area, float* right_area);
+
 // RayPacket16::prepare and setPinhole over the lanes.
 void preparePacket16(RayPacket16& packet);
 void pinholePacket16(const PinholeRays& camera, const float px[16], const float py[16],
