@@ -133,10 +133,21 @@ struct Builder {
         out[index].first = begin, out[index].count = n;
         return index;
       } else {
-        const Prim* split = std::partition(
-            prims.data() + begin, prims.data() + end,
-            [&](const Prim& p) { return int((p.bins >> (8 * best_axis)) & 0xff) < best_split; });
-        mid = uint32_t(split - prims.data());
+        // Branch-free, order-keeping partition through a per-thread scratch copy: each
+        // primitive goes to the next slot of its side (the left count is known from the bins).
+        uint32_t left_n = 0;
+        for (int b = 0; b < best_split; ++b) left_n += bins[size_t(best_axis)][size_t(b)].count;
+        static thread_local std::vector<Prim> scratch;
+        if (scratch.size() < n) scratch.resize(n);
+        uint32_t l = 0, r = left_n;
+        const uint32_t shift = 8 * uint32_t(best_axis);
+        for (uint32_t i = begin; i < end; ++i) {
+          const uint32_t left = ((prims[i].bins >> shift) & 0xff) < uint32_t(best_split);
+          scratch[left ? l : r] = prims[i];
+          l += left, r += 1 - left;
+        }
+        std::copy(scratch.begin(), scratch.begin() + n, prims.begin() + begin);
+        mid = begin + left_n;
         for (int b = 0; b < nb; ++b) {
           const BuildBin& bin = bins[size_t(best_axis)][size_t(b)];
           (b < best_split ? left_box : right_box).extend(binBox(bin));
