@@ -2,15 +2,15 @@
 // "Optimization structures", seed 004 "Ray casting". See bvh.h.
 #include "tessera/spatial/bvh.h"
 
-#include "tessera/core/parallel.h"
-#include "tessera/spatial/detail/bvh_kernels.h"
-
 #include <tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+
+#include "tessera/core/parallel.h"
+#include "tessera/spatial/detail/bvh_kernels.h"
 
 namespace tessera {
 
