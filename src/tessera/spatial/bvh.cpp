@@ -2,12 +2,15 @@
 // "Optimization structures", seed 004 "Ray casting". See bvh.h.
 #include "tessera/spatial/bvh.h"
 
+#include <tbb/global_control.h>
 #include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <memory>
 
 #include "tessera/core/parallel.h"
 #include "tessera/spatial/detail/bvh_kernels.h"
@@ -18,8 +21,10 @@ namespace {
 
 constexpr int kBins = 16;
 constexpr size_t kParallelThreshold =
-    8192;                         // ranges larger than this build their halves in parallel
-constexpr int kMaxSahDepth = 48;  // deeper, split at the median (bounds the depth)
+    8192;  // ranges larger than this build their halves in parallel
+constexpr uint32_t kParallelBinning = 131072;  // ranges above this may bin in parallel
+constexpr size_t kBinningGrain = 32768;        // primitives per chunk there
+constexpr int kMaxSahDepth = 48;               // deeper, split at the median (bounds the depth)
 constexpr int kStackSize = 1024;  // ≥ (kBvhWidth − 1) · depth + 1 of any tree build() makes
 
 [[gnu::always_inline]] inline float area(const Aabb& b) {
@@ -65,9 +70,27 @@ struct BinNode {
   uint32_t first = 0, count = 0;  // leaf when count > 0
 };
 
+using Bins = std::array<std::array<BuildBin, kBins>, 3>;
+
+// Threads the build may use (the arena's, capped by a ThreadLimit's global control).
+size_t threadsAvailable() {
+  return std::min<size_t>(
+      size_t(tbb::this_task_arena::max_concurrency()),
+      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+}
+
+void mergeBin(BuildBin& into, const BuildBin& b) {
+  for (int k = 0; k < 4; ++k) {
+    into.lo[k] = std::min(into.lo[k], b.lo[k]), into.hi[k] = std::max(into.hi[k], b.hi[k]);
+    into.clo[k] = std::min(into.clo[k], b.clo[k]), into.chi[k] = std::max(into.chi[k], b.chi[k]);
+  }
+  into.count += b.count;
+}
+
 struct Builder {
   std::span<Prim> prims;
   const BvhOptions& options;
+  bool parallel_top = false;  // several threads: the top levels bin and partition in parallel
 
   // Triangles are tested four at a time (a leaf block): the SAH counts blocks, not triangles.
   static float blocks(uint32_t n) { return float((n + 3) / 4); }
@@ -94,15 +117,34 @@ struct Builder {
       // Binned SAH: one pass puts every primitive in a bin of each axis with extent.
       // Fewer bins for small ranges (their set-up would cost more than the binning).
       const int nb = int(std::min<uint32_t>(kBins, std::max<uint32_t>(4, n)));
-      // Per-thread scratch (consumed before the recursion); the SIMD kernel resets and fills
-      // the nb bins of each axis.
-      static thread_local std::array<std::array<BuildBin, kBins>, 3> bins;
       alignas(16) float lo[4] = {0, 0, 0, 0}, scale[4] = {0, 0, 0, 0};
       for (int a = 0; a < 3; ++a) {
         lo[a] = centres.min[a];
         scale[a] = ext[a] > 0 ? float(nb) * (1.0f - 1e-6f) / ext[a] : 0;
       }
-      detail::binPrims(prims.data() + begin, end - begin, lo, scale, nb, bins[0].data());
+      // Ranges bin into per-thread scratch (consumed before the recursion). With several
+      // threads, large ones (the top levels, which would otherwise run on one thread) bin fixed
+      // chunks in parallel into their own bins, merged in chunk order; min, max and counts make
+      // the merge exact, so the bins — and the tree — are the same either way. Those must not
+      // use the per-thread scratch: a thread waiting in parallelFor may run another range.
+      static thread_local Bins scratch_bins;
+      const bool large = parallel_top && n > kParallelBinning;
+      const std::unique_ptr<Bins> large_bins = large ? std::make_unique<Bins>() : nullptr;
+      Bins& bins = large ? *large_bins : scratch_bins;
+      if (large) {
+        std::vector<Bins> part(chunkCount(n, kBinningGrain));
+        parallelFor(n, kBinningGrain, [&](size_t b, size_t e) {
+          detail::binPrims(prims.data() + begin + b, uint32_t(e - b), lo, scale, nb,
+                           part[b / kBinningGrain][0].data());
+        });
+        bins = part[0];
+        for (size_t c = 1; c < part.size(); ++c)
+          for (int a = 0; a < 3; ++a)
+            for (int b = 0; b < nb; ++b)
+              mergeBin(bins[size_t(a)][size_t(b)], part[c][size_t(a)][size_t(b)]);
+      } else {
+        detail::binPrims(prims.data() + begin, end - begin, lo, scale, nb, bins[0].data());
+      }
       float best_cost = std::numeric_limits<float>::infinity();
       int best_axis = -1, best_split = 0;
       for (int a = 0; a < 3; ++a) {
@@ -137,16 +179,49 @@ struct Builder {
         // primitive goes to the next slot of its side (the left count is known from the bins).
         uint32_t left_n = 0;
         for (int b = 0; b < best_split; ++b) left_n += bins[size_t(best_axis)][size_t(b)].count;
-        static thread_local std::vector<Prim> scratch;
-        if (scratch.size() < n) scratch.resize(n);
-        uint32_t l = 0, r = left_n;
         const uint32_t shift = 8 * uint32_t(best_axis);
-        for (uint32_t i = begin; i < end; ++i) {
-          const uint32_t left = ((prims[i].bins >> shift) & 0xff) < uint32_t(best_split);
-          scratch[left ? l : r] = prims[i];
-          l += left, r += 1 - left;
+        auto isLeft = [&](const Prim& p) {
+          return uint32_t(((p.bins >> shift) & 0xff) < uint32_t(best_split));
+        };
+        if (large) {
+          // The same order-keeping partition over fixed chunks: count, offsets, scatter.
+          const size_t chunks = chunkCount(n, kBinningGrain);
+          std::vector<uint32_t> chunk_left(chunks, 0);
+          parallelFor(n, kBinningGrain, [&](size_t b, size_t e) {
+            uint32_t c = 0;
+            for (size_t i = b; i < e; ++i) c += isLeft(prims[begin + i]);
+            chunk_left[b / kBinningGrain] = c;
+          });
+          std::vector<uint32_t> left_at(chunks), right_at(chunks);
+          uint32_t l = 0, r = left_n;
+          for (size_t c = 0; c < chunks; ++c) {
+            left_at[c] = l, right_at[c] = r;
+            l += chunk_left[c];
+            r += uint32_t(std::min<size_t>(kBinningGrain, n - c * kBinningGrain)) - chunk_left[c];
+          }
+          std::vector<Prim> out(n);
+          parallelFor(n, kBinningGrain, [&](size_t b, size_t e) {
+            uint32_t li = left_at[b / kBinningGrain], ri = right_at[b / kBinningGrain];
+            for (size_t i = b; i < e; ++i) {
+              const uint32_t left = isLeft(prims[begin + i]);
+              out[left ? li : ri] = prims[begin + i];
+              li += left, ri += 1 - left;
+            }
+          });
+          parallelFor(n, kBinningGrain, [&](size_t b, size_t e) {
+            std::copy(out.begin() + b, out.begin() + e, prims.begin() + begin + b);
+          });
+        } else {
+          static thread_local std::vector<Prim> scratch;
+          if (scratch.size() < n) scratch.resize(n);
+          uint32_t l = 0, r = left_n;
+          for (uint32_t i = begin; i < end; ++i) {
+            const uint32_t left = isLeft(prims[i]);
+            scratch[left ? l : r] = prims[i];
+            l += left, r += 1 - left;
+          }
+          std::copy(scratch.begin(), scratch.begin() + n, prims.begin() + begin);
         }
-        std::copy(scratch.begin(), scratch.begin() + n, prims.begin() + begin);
         mid = begin + left_n;
         for (int b = 0; b < nb; ++b) {
           const BuildBin& bin = bins[size_t(best_axis)][size_t(b)];
@@ -452,7 +527,7 @@ Expected<TriangleBvh> TriangleBvh::build(std::span<const Vec3f> positions,
   if (n == 0) return bvh;
   std::vector<BinNode> bin;
   bin.reserve(2 * n);  // a binary tree with n leaves at most has 2n − 1 nodes
-  Builder builder{prims, options};
+  Builder builder{prims, options, options.parallel && threadsAvailable() > 1};
   builder.build(0, uint32_t(n), bvh.bounds_, centres, 0, bin);
   bvh.stats_.sah_cost = sahCost(bin, options);
   // Triangles in leaf order, padded to whole blocks.
@@ -635,14 +710,16 @@ Status TriangleBvh::refit(std::span<const Vec3f> positions) {
 
 void TriangleBvh::fillBlocks() {
   blocks_.resize(triangles_.size() / 4);
-  for (size_t b = 0; b < blocks_.size(); ++b)
-    for (int lane = 0; lane < 4; ++lane) {
-      const BvhTriangle& t = triangles_[4 * b + size_t(lane)];
-      const Vec3f* corner[3] = {&t.v0, &t.v1, &t.v2};
-      for (int c = 0; c < 3; ++c)
-        for (int a = 0; a < 3; ++a) blocks_[b].v[c][a][lane] = (*corner[c])[a];
-      blocks_[b].id[lane] = t.id;
-    }
+  parallelFor(blocks_.size(), 8192, [&](size_t begin, size_t end) {
+    for (size_t b = begin; b < end; ++b)
+      for (int lane = 0; lane < 4; ++lane) {
+        const BvhTriangle& t = triangles_[4 * b + size_t(lane)];
+        const Vec3f* corner[3] = {&t.v0, &t.v1, &t.v2};
+        for (int c = 0; c < 3; ++c)
+          for (int a = 0; a < 3; ++a) blocks_[b].v[c][a][lane] = (*corner[c])[a];
+        blocks_[b].id[lane] = t.id;
+      }
+  });
 }
 
 void RayPacket16::set(int k, const Ray& ray) {
