@@ -162,22 +162,35 @@ void Intersect1(const BvhView& bvh, const PreparedRay& r, float t_min, float t_m
   const hn::CappedTag<float, 4> d;           // leaf blocks
   KernelEntry stack[kKernelStack];
   int sp = 0;
-  stack[sp++] = {bvh.root, t_min};
   float best = t_max;
   alignas(32) float t0[kBvhWidth];
-  while (sp > 0) {
-    const KernelEntry e = stack[--sp];
-    if (e.t > best) continue;
-    if (e.ref >= 0) {
-      const BvhNode& n = bvh.nodes[size_t(e.ref)];
-      const unsigned mask = Slabs(dn, n, r, t_min, best, t0);
-      if (mask) pushNearestLast(n, mask, t0, stack, sp);
-      continue;
+  // The nearest entered child is taken next without going through the stack; the others are
+  // pushed far to near. A popped entry is skipped when it starts beyond the best hit.
+  KernelEntry cur{bvh.root, t_min};
+  for (;;) {
+    if (cur.ref >= 0) {
+      const BvhNode& n = bvh.nodes[size_t(cur.ref)];
+      unsigned mask = Slabs(dn, n, r, t_min, best, t0);
+      if (mask) {
+        if ((mask & (mask - 1)) == 0) {  // one child: no stack traffic
+          const int k = __builtin_ctz(mask);
+          cur = {n.child[k], t0[k]};
+          continue;
+        }
+        pushNearestLast(n, mask, t0, stack, sp);
+        cur = stack[--sp];
+        continue;
+      }
+    } else {
+      const uint32_t packed = uint32_t(~cur.ref);
+      const uint32_t first = packed >> 4, blocks = ((packed & 15) + 4) / 4;
+      for (uint32_t blk = first; blk < first + blocks; ++blk)
+        if (Block4(d, bvh.blocks[blk], r, t_min, best, hit)) best = hit.t;
     }
-    const uint32_t packed = uint32_t(~e.ref);
-    const uint32_t first = packed >> 4, blocks = ((packed & 15) + 4) / 4;
-    for (uint32_t blk = first; blk < first + blocks; ++blk)
-      if (Block4(d, bvh.blocks[blk], r, t_min, best, hit)) best = hit.t;
+    do {
+      if (sp == 0) return;
+      cur = stack[--sp];
+    } while (cur.t > best);
   }
 }
 
