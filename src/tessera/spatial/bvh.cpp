@@ -394,25 +394,7 @@ inline unsigned slabs(const BvhNode& n, const PreparedRay& r, float t_min, float
   return mask;
 }
 
-struct StackEntry {
-  int32_t ref;
-  float t;
-};
-
-// Pushes the children of n in `mask` so the nearest is popped first.
-inline void pushChildren(const BvhNode& n, unsigned mask, const float t0[kBvhWidth],
-                         StackEntry* stack, int& sp) {
-  StackEntry hit[kBvhWidth];
-  int count = 0;
-  for (; mask; mask &= mask - 1) {
-    const int k = __builtin_ctz(mask);
-    StackEntry e{n.child[k], t0[k]};
-    int j = count++;
-    while (j > 0 && hit[j - 1].t < e.t) hit[j] = hit[j - 1], --j;  // far first
-    hit[j] = e;
-  }
-  for (int k = 0; k < count; ++k) stack[sp++] = hit[k];
-}
+using StackEntry = detail::TraversalEntry;
 
 }  // namespace
 
@@ -590,7 +572,7 @@ RayHit TriangleBvh::intersectScalar(const Ray& ray, float t_min, float t_max) co
       const BvhNode& n = nodes_[size_t(e.ref)];
       float t0[kBvhWidth];
       const unsigned mask = slabs(n, r, t_min, best, t0);
-      if (mask) pushChildren(n, mask, t0, stack, sp);
+      if (mask) detail::pushNearestLast(n, mask, t0, stack, sp);
     } else {
       const uint32_t packed = uint32_t(~e.ref);
       const uint32_t first = 4 * (packed >> 4), count = (packed & 15) + 1;

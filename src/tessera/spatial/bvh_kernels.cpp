@@ -18,26 +18,7 @@ namespace tessera::detail {
 constexpr int kKernelStack = 256;         // ≥ 3 · depth + 1 of any tree TriangleBvh::build makes
 constexpr float kFarWiden = 1.00000024f;  // bvh.cpp's slab widening (Ize 2013)
 
-struct KernelEntry {
-  int32_t ref;
-  float t;
-};
-
-// Pushes the children in `mask` (bit k: child k, entry distance t0[k]) so the nearest pops
-// first.
-inline void pushNearestLast(const BvhNode& n, unsigned mask, const float t0[kBvhWidth],
-                            KernelEntry* stack, int& sp) {
-  KernelEntry hit[kBvhWidth];
-  int count = 0;
-  for (; mask; mask &= mask - 1) {
-    const int k = __builtin_ctz(mask);
-    const KernelEntry e{n.child[k], t0[k]};
-    int j = count++;
-    while (j > 0 && hit[j - 1].t < e.t) hit[j] = hit[j - 1], --j;
-    hit[j] = e;
-  }
-  for (int k = 0; k < count; ++k) stack[sp++] = hit[k];
-}
+using KernelEntry = TraversalEntry;
 
 // The scalar watertight test of one lane of a block (bvh.cpp's intersectTriangle), for the
 // rare lanes whose float edge values are exactly zero.

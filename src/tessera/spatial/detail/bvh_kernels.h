@@ -14,6 +14,28 @@
 
 namespace tessera::detail {
 
+// A traversal stack entry: a child reference and the distance at which the ray enters it.
+struct TraversalEntry {
+  int32_t ref;
+  float t;
+};
+
+// Pushes the children in `mask` (bit k: child k, entry distance t0[k]) far to near, so the
+// nearest pops first.
+inline void pushNearestLast(const BvhNode& n, unsigned mask, const float t0[kBvhWidth],
+                            TraversalEntry* stack, int& sp) {
+  TraversalEntry hit[kBvhWidth];
+  int count = 0;
+  for (; mask; mask &= mask - 1) {
+    const int k = __builtin_ctz(mask);
+    const TraversalEntry e{n.child[k], t0[k]};
+    int j = count++;
+    while (j > 0 && hit[j - 1].t < e.t) hit[j] = hit[j - 1], --j;
+    hit[j] = e;
+  }
+  for (int k = 0; k < count; ++k) stack[sp++] = hit[k];
+}
+
 struct BvhView {
   const BvhNode* nodes = nullptr;
   const BvhBlock4* blocks = nullptr;
