@@ -153,9 +153,18 @@ void Intersect1(const BvhView& bvh, const PreparedRay& r, float t_min, float t_m
       const BvhNode& n = bvh.nodes[size_t(cur.ref)];
       unsigned mask = Slabs(dn, n, r, t_min, best, t0);
       if (mask) {
-        if ((mask & (mask - 1)) == 0) {  // one child: no stack traffic
-          const int k = __builtin_ctz(mask);
-          cur = {n.child[k], t0[k]};
+        const int k0 = __builtin_ctz(mask);
+        const unsigned rest = mask & (mask - 1);
+        if (rest == 0) {  // one child: no stack traffic
+          cur = {n.child[k0], t0[k0]};
+          continue;
+        }
+        if ((rest & (rest - 1)) == 0) {  // two: push the farther, take the nearer
+          const int k1 = __builtin_ctz(rest);
+          const bool first_near = t0[k0] <= t0[k1];
+          const int near_k = first_near ? k0 : k1, far_k = first_near ? k1 : k0;
+          stack[sp++] = {n.child[far_k], t0[far_k]};
+          cur = {n.child[near_k], t0[near_k]};
           continue;
         }
         pushNearestLast(n, mask, t0, stack, sp);
