@@ -40,12 +40,6 @@ double msSince(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  size_t n = v.size();
-  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
-
 int runSceneGraph(const SceneGraphOptions& o) {
   using Clock = std::chrono::steady_clock;
   BenchmarkSceneData data = makeBenchmarkSceneData(benchmarkShape(o.leaves), o.seed);

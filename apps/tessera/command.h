@@ -34,6 +34,9 @@ std::pair<int, int> parseImageSize(const std::string& text, int max_side);
 void addCameraOptions(CLI::App& sub, std::vector<float>& eye, std::vector<float>& target,
                       std::vector<float>& up, float& fovy);
 
+// The median of timings (0 for none; the mean of the middle two for an even count).
+double median(std::vector<double> v);
+
 // The camera of a subcommand that views one mesh or scene with the render camera flags: with
 // --eye/--target a look-at camera (near/far from `bounds`), else the bounds framed as `render`
 // frames them (render/framing.h). UsageError for --eye without --target or a non-finite value.

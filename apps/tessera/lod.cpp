@@ -75,12 +75,6 @@ std::pair<int, int> parseImage(const std::string& text) {
   return {w, h};
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n == 0 ? 0 : n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
-
 int runTerrain(const TerrainCliOptions& o) {
   if (!isPowerOfTwoPlusOne(o.size) || o.size > kMaxTerrainSize)
     throw UsageError{fmt::format("--size must be 2^m + 1 in [3, {}] (e.g. 257, 513, 1025), not {}",

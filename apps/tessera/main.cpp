@@ -1,6 +1,7 @@
 // tessera — the command line of the Tessera engine core. One file per subcommand.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -30,6 +31,12 @@ void addCameraOptions(CLI::App& sub, std::vector<float>& eye, std::vector<float>
   sub.add_option("--fovy", fovy, "Vertical field of view, degrees")
       ->check(CLI::Range(0.01f, 179.0f))
       ->capture_default_str();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n == 0 ? 0 : n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
 
 Expected<Camera> cameraFromFlags(const std::vector<float>& eye, const std::vector<float>& target,

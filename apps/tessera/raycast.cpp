@@ -34,11 +34,6 @@ struct RaycastOptions {
   bool json = false;
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0 : v[v.size() / 2];
-}
-
 Image depthImage(const std::vector<float>& t, int w, int h) {
   float lo = std::numeric_limits<float>::infinity(), hi = 0;
   for (float x : t)
@@ -73,12 +68,8 @@ int run(const RaycastOptions& o) {
   const double build_ms = bvh->stats().build_ms;
   const Aabb box = bvh->bounds();
   // Framed as `render` frames a mesh: the box centre, the farthest vertex from it.
-  Sphere bounds;
-  if (!box.isEmpty()) {
-    float r2 = 0;
-    for (const Vec3f& p : mesh->positions) r2 = std::max(r2, lengthSquared(p - box.center()));
-    bounds = {box.center(), std::max(1e-6f, std::sqrt(r2))};
-  }
+  Sphere bounds = Sphere::aroundBoxCentre(mesh->positions);
+  if (!bounds.isEmpty()) bounds.radius = std::max(1e-6f, bounds.radius);
   std::vector<double> times;
   RayBatchStats st;
   std::vector<float> t;

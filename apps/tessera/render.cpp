@@ -153,12 +153,6 @@ Expected<Camera> sceneCamera(const Scene& scene, int width, int height, std::opt
   return Status::error("--scene-camera: the scene has no camera node");
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n == 0 ? 0 : n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
-
 std::string framePath(const std::string& out, int frame) {
   const size_t dot = out.rfind('.');
   const bool ext = dot != std::string::npos && out.find('/', dot) == std::string::npos;

@@ -155,10 +155,7 @@ uint64_t embreeRays(const EmbreeScene& e, const std::vector<Ray>& rays) {
 }
 
 Camera framing(const TriangleMesh& m) {
-  const Aabb box = Aabb::fromPoints(m.positions);
-  float r2 = 0;
-  for (const Vec3f& p : m.positions) r2 = std::max(r2, lengthSquared(p - box.center()));
-  return frameBounds({box.center(), std::sqrt(r2)}, 1920, 1080, 40).value();
+  return frameBounds(Sphere::aroundBoxCentre(m.positions), 1920, 1080, 40).value();
 }
 
 template <typename F>

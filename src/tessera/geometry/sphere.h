@@ -2,6 +2,8 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
+#include <span>
 
 #include "tessera/core/vec.h"
 
@@ -14,6 +16,18 @@ struct SphereT {
 
   bool isEmpty() const { return radius < 0; }
   bool contains(const Vec3<T>& p) const { return lengthSquared(p - center) <= radius * radius; }
+
+  // The sphere about the centre of the points' bounding box through the farthest point (empty
+  // for no points), in O(n); its radius is at most √3 times the minimal one.
+  static SphereT aroundBoxCentre(std::span<const Vec3<T>> points) {
+    if (points.empty()) return {};
+    Vec3<T> lo = points[0], hi = points[0];
+    for (const Vec3<T>& p : points) lo = tessera::min(lo, p), hi = tessera::max(hi, p);
+    const Vec3<T> c = (lo + hi) * T(0.5);
+    T r2 = 0;
+    for (const Vec3<T>& p : points) r2 = std::max(r2, lengthSquared(p - c));
+    return {c, std::sqrt(r2)};
+  }
 
   // Smallest sphere holding both: if one contains the other it is the answer; else the new
   // sphere spans the two far points along the line of centres.

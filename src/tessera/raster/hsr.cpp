@@ -143,12 +143,7 @@ Expected<HsrScene> buildHsrScene(const Camera& camera, std::span<const DrawCall>
         if ((call.cull == CullMode::kBack && !t.front_facing) ||
             (call.cull == CullMode::kFront && t.front_facing))
           continue;
-        // The rasterizer's flat shading: the face normal turned towards the eye, lit at the
-        // centroid.
-        const Vec3f nrm = normalizeOrZero(cross(t.world[1] - t.world[0], t.world[2] - t.world[0]));
-        const Vec3f centre = (t.world[0] + t.world[1] + t.world[2]) * (1.0f / 3.0f);
-        const Vec3f to_eye = scene.perspective ? eye - centre : -d;
-        const Vec3f rgb = shade(sc, centre, dot(nrm, to_eye) < 0 ? -nrm : nrm);
+        const Vec3f rgb = shadeFlat(sc, t.world[0], t.world[1], t.world[2]);  // the rasterizer's
         t.color = {rgb.x, rgb.y, rgb.z, call.material.base_color.w};
         t.object = uint32_t(c);
         t.source = uint32_t(tri);

@@ -903,13 +903,9 @@ struct Rasterizer::Impl {
     const ShadeContext sc = shadeContext(call);
     Vec3f flat_color{0, 0, 0};
     if (t.shading == Shading::kFlat) {
-      const Vec3f n = normalizeOrZero(cross(rv[1].world - rv[0].world, rv[2].world - rv[0].world));
-      const Vec3f centre = (rv[0].world + rv[1].world + rv[2].world) * (1.0f / 3.0f);
-      // The face normal towards the side the triangle shows (the vertex order was made
-      // positive on the image, which flips the winding of back faces... and front faces of
-      // one handedness): orient it towards the eye.
-      const Vec3f to_eye = perspective ? eye - centre : -view_dir;
-      flat_color = shade(sc, centre, dot(n, to_eye) < 0 ? -n : n);
+      // The vertex order was made positive on the image, which flips the winding of back faces
+      // (and of front faces of one handedness): shadeFlat orients the normal towards the eye.
+      flat_color = shadeFlat(sc, rv[0].world, rv[1].world, rv[2].world);
     }
     // Texture coordinates and the per-triangle parts of their screen derivatives: with
     // w_k = λ_k/w_k, W = Σ w_k, U = Σ w_k u_k, u = U/W and ∂u/∂x = (∂U/∂x − u ∂W/∂x)/W, where

@@ -29,24 +29,30 @@ float unit(uint64_t& s) {
   return float(splitmix(s) >> 40) * (1.0f / float(1 << 24));
 }
 
-// The rays of pixels (x0 + i, y0 + j), i < nx, j < ny (nx · ny ≤ 16, row-major) into `p`, by
-// Camera::pickRay's formulas at the pixel centres written out over the lanes (the same floats:
-// the same operations in the same order), then prepared.
-void primaryPacket(const Camera& cam, int x0, int y0, int nx, int ny, RayPacket16& p) {
-  p.count = nx * ny;
-  if (cam.projection() != ProjectionKind::kPerspective) {
-    for (int k = 0; k < p.count; ++k)
-      p.set(k, cam.pickRay(float(x0 + k % nx) + 0.5f, float(y0 + k / nx) + 0.5f));
-    p.prepare();
-    return;
-  }
+// A perspective camera's ray generator in plain numbers (Camera::pickRay's).
+PinholeRays pinholeOf(const Camera& cam) {
   PinholeRays c;
   c.width = float(cam.imageWidth()), c.height = float(cam.imageHeight());
   c.l = cam.viewportLeft(), c.r = cam.viewportRight();
   c.b = cam.viewportBottom(), c.t = cam.viewportTop();
   c.left = cam.left(), c.up = cam.up(), c.eye = cam.eye();
   c.dir_near = cam.direction() * cam.nearDistance();
-  p.setPinhole(c, x0, y0, nx, ny);
+  return c;
+}
+
+// The rays of pixels (x0 + i, y0 + j), i < nx, j < ny (nx · ny ≤ 16, row-major) into `p`:
+// for a perspective camera (`pinhole` set) by pickRay's formulas written out over the lanes
+// (the same floats), otherwise by pickRay itself; prepared.
+void primaryPacket(const Camera& cam, const PinholeRays* pinhole, int x0, int y0, int nx, int ny,
+                   RayPacket16& p) {
+  if (pinhole) {
+    p.setPinhole(*pinhole, x0, y0, nx, ny);
+    return;
+  }
+  p.count = nx * ny;
+  for (int k = 0; k < p.count; ++k)
+    p.set(k, cam.pickRay(float(x0 + k % nx) + 0.5f, float(y0 + k / nx) + 0.5f));
+  p.prepare();
 }
 
 }  // namespace
@@ -59,6 +65,9 @@ RayBatchStats castPrimaryRays(const TriangleBvh& bvh, const Camera& camera,
   const size_t tiles = size_t(tiles_x) * tiles_y;
   if (t_out) t_out->assign(size_t(w) * h, std::numeric_limits<float>::infinity());
   std::vector<uint64_t> tile_hits(tiles, 0);
+  const PinholeRays perspective = pinholeOf(camera);
+  const PinholeRays* pinhole =
+      camera.projection() == ProjectionKind::kPerspective ? &perspective : nullptr;
   parallelFor(tiles, 1, [&](size_t begin, size_t end) {
     for (size_t tile = begin; tile < end; ++tile) {
       const int x0 = int(tile % size_t(tiles_x)) * kTile, y0 = int(tile / size_t(tiles_x)) * kTile;
@@ -70,7 +79,7 @@ RayBatchStats castPrimaryRays(const TriangleBvh& bvh, const Camera& camera,
       for (int by = y0; by < y1; by += 4)
         for (int bx = x0; bx < x1; bx += 4) {
           const int nx = std::min(x1, bx + 4) - bx, ny = std::min(y1, by + 4) - by;
-          primaryPacket(camera, bx, by, nx, ny, packet);
+          primaryPacket(camera, pinhole, bx, by, nx, ny, packet);
           bvh.intersect(packet, hit);
           int k = 0;
           for (int y = by; y < std::min(y1, by + 4); ++y)

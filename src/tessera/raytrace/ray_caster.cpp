@@ -26,28 +26,32 @@ struct RayCaster::Impl {
   struct Cached {
     const TriangleMesh* mesh = nullptr;
     Primitive primitive = Primitive::kTriangles;
-    size_t vertices = 0, indices = 0, first = 0, count = 0;
+    size_t vertices = 0, indices = 0;
+    uint32_t first_requested = 0, count_requested = 0;  // the call's fields (the cache key)
+    size_t first = 0, count = 0;                        // clamped to the primitive's triangles
     std::vector<uint32_t> list;  // the triangles' indices (first..first+count of the call)
     TriangleBvh bvh;
   };
   std::vector<std::unique_ptr<Cached>> cache;
 
   Expected<const Cached*> bvhOf(const DrawCall& call, double& build_ms) {
+    // Looked up by the call's own fields, so a cached call costs no primitive expansion.
+    for (const auto& c : cache)
+      if (c->mesh == call.mesh && c->primitive == call.primitive &&
+          c->vertices == call.mesh->positions.size() && c->indices == call.mesh->indices.size() &&
+          c->first_requested == call.first_triangle && c->count_requested == call.triangle_count)
+        return c.get();
     std::vector<uint32_t> storage;
     const std::span<const uint32_t> all = drawCallTriangles(call, storage);
     const size_t total = all.size() / 3;
     const size_t first = std::min<size_t>(call.first_triangle, total);
     const size_t count = std::min<size_t>(call.triangle_count, total - first);
-    for (const auto& c : cache)
-      if (c->mesh == call.mesh && c->primitive == call.primitive &&
-          c->vertices == call.mesh->positions.size() && c->indices == call.mesh->indices.size() &&
-          c->first == first && c->count == count)
-        return c.get();
     auto c = std::make_unique<Cached>();
     c->mesh = call.mesh;
     c->primitive = call.primitive;
     c->vertices = call.mesh->positions.size();
     c->indices = call.mesh->indices.size();
+    c->first_requested = call.first_triangle, c->count_requested = call.triangle_count;
     c->first = first, c->count = count;
     c->list.assign(all.begin() + 3 * first, all.begin() + 3 * (first + count));
     const auto start = std::chrono::steady_clock::now();
@@ -115,6 +119,7 @@ Status RayCaster::render(const Camera& camera, std::span<const DrawCall> calls,
   std::vector<uint64_t> tile_hits(tiles, 0), tile_shadow(tiles, 0);
   const InstanceBvh& top = tlas.value();
   parallelFor(tiles, 1, [&](size_t begin, size_t end) {
+    std::vector<RasterLight> visible;  // the lights a shaded point sees (shadows), reused
     for (size_t tile = begin; tile < end; ++tile) {
       const int x0 = int(tile % size_t(tiles_x)) * kTile, y0 = int(tile / size_t(tiles_x)) * kTile;
       const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
@@ -151,11 +156,7 @@ Status RayCaster::render(const Camera& camera, std::span<const DrawCall> calls,
             // Gouraud (lit per vertex, interpolated), Phong (interpolated normal, turned for
             // back faces, lit at the point).
             auto shadeWith = [&](const ShadeContext& ctx) {
-              if (shading == Shading::kFlat) {
-                const Vec3f centre = (w0 + w1 + w2) * (1.0f / 3.0f);
-                const Vec3f te = perspective ? eye - centre : -view_dir;
-                return shade(ctx, centre, dot(face, te) < 0 ? -face : face);
-              }
+              if (shading == Shading::kFlat) return shadeFlat(ctx, w0, w1, w2);
               if (shading == Shading::kGouraud) {
                 const Vec3f wp[3] = {w0, w1, w2};
                 Vec3f c3[3];
@@ -174,7 +175,7 @@ Status RayCaster::render(const Camera& camera, std::span<const DrawCall> calls,
             if (options.shadows && !sc.lights.empty()) {
               // Lit by the lights the point sees (shadow rays leave from just off the surface).
               const Vec3f off = (front ? face : -face) * (1e-4f * std::max(1.0f, length(p - eye)));
-              std::vector<RasterLight> visible;
+              visible.clear();
               for (const RasterLight& l : sc.lights) {
                 const bool dir = l.type == LightType::kDirectional;
                 const Vec3f to = dir ? -l.direction : l.position - p;

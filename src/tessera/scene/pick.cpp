@@ -135,17 +135,18 @@ Expected<std::vector<PickHit>> ScenePicker::pick(const Scene& scene, const Ray& 
       if (!options.all && !leaf_hits.empty()) t_max = std::min(t_max, leaf_hits[0].t);
       continue;
     }
-    // Children: slots s+1 … in pre-order, each followed by its subtree; pushed in reverse so
-    // they are visited in order.
-    std::vector<uint32_t> kids;
-    for (uint32_t c = s + 1; c < s + a.subtree_size[s]; c += a.subtree_size[c]) kids.push_back(c);
+    // Children: slots s+1 … in pre-order, each followed by its subtree; pushed, then reversed
+    // in place so they are visited in order.
+    const uint32_t end = s + a.subtree_size[s];
     if (kind == NodeKind::kSwitch || kind == NodeKind::kLod) {
-      const uint32_t active = a.active_child[s];
-      if (active == kNoSlot || active >= kids.size()) continue;
-      stack.push_back(kids[active]);
+      uint32_t k = 0, c = s + 1;
+      for (; c < end && k < a.active_child[s]; c += a.subtree_size[c]) ++k;
+      if (a.active_child[s] != kNoSlot && c < end) stack.push_back(c);
       continue;
     }
-    for (size_t k = kids.size(); k-- > 0;) stack.push_back(kids[k]);
+    const size_t mark = stack.size();
+    for (uint32_t c = s + 1; c < end; c += a.subtree_size[c]) stack.push_back(c);
+    std::reverse(stack.begin() + std::ptrdiff_t(mark), stack.end());
   }
   std::sort(hits.begin(), hits.end(), [](const PickHit& x, const PickHit& y) {
     if (x.distance != y.distance) return x.distance < y.distance;

@@ -679,11 +679,9 @@ namespace {
 void boundPoints(std::span<const Vec3f> points, MeshResource& r) {
   r.model_box = Aabb::fromPoints(points);
   if (!r.model_box.isEmpty()) {
-    Vec3f c = r.model_box.center();
-    float r2 = 0;
-    for (const Vec3f& p : points) r2 = std::max(r2, lengthSquared(p - c));
+    r.model_sphere = Sphere::aroundBoxCentre(points);
     // Round the radius up by a few ulps so every vertex tests inside despite rounding.
-    r.model_sphere = Sphere{c, std::sqrt(r2) * (1 + 4e-7f)};
+    r.model_sphere.radius *= 1 + 4e-7f;
   }
 }
 

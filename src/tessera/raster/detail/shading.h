@@ -79,6 +79,16 @@ inline Vec3f shade(const ShadeContext& c, const Vec3f& p, const Vec3f& n) {
 }
 
 // [0, 1] → 0..255, rounded; NaN → 0.
+// Flat shading of the triangle with world corners w0, w1, w2: its face normal turned towards the
+// eye (whichever winding the triangle shows), lit at the centroid. The rasterizer, the
+// hidden-surface methods and the ray caster all shade flat triangles by this.
+inline Vec3f shadeFlat(const ShadeContext& c, const Vec3f& w0, const Vec3f& w1, const Vec3f& w2) {
+  const Vec3f n = normalizeOrZero(cross(w1 - w0, w2 - w0));
+  const Vec3f centre = (w0 + w1 + w2) * (1.0f / 3.0f);
+  const Vec3f to_eye = c.perspective ? c.eye - centre : -c.view_dir;
+  return shade(c, centre, dot(n, to_eye) < 0 ? -n : n);
+}
+
 inline uint8_t toByte(float v) {
   if (!(v > 0)) return 0;
   if (v >= 1) return 255;
